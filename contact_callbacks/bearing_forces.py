@@ -1,0 +1,453 @@
+"""The Exudyn force callback: every contact of the bearing in one compiled call.
+
+Exudyn calls :func:`make_force_callback`'s function at every right-hand-side evaluation
+(4 per RK4 step) with the coordinates q and velocities q_t of all nodes; it returns the
+generalized forces [Fx, Fy, Mz] of every planar node plus the powers that the energy
+accumulator coordinates integrate.  The kinematics and the assembly live in
+:func:`bearing_forces`, compiled with numba; the laws are those of
+:mod:`contact_callbacks.laws` and :mod:`contact_callbacks.pocket_geometry`, compiled from
+the same source.
+
+Node order: 0 inner ring, 1..Z rollers, Z+1 cage, then the accumulator coordinates
+``ACC_*`` (their accelerations are powers, so their velocities are energies).
+Dissipation of an interaction = -(power of its forces on all bodies) - (rate of its elastic
+energy); for a contact this is (F_n - K d^n) d' + F_t u.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from models.derived import Derived
+from models.parameters import BearingParams
+
+from . import laws, pocket_geometry
+
+# the laws are ``register_jitable``: plain numpy functions from Python, compiled inline here
+_hertz = laws.hertz_lee_wang
+_hertz_el = laws.hertz_elastic_force
+_hertz_energy = laws.hertz_elastic_energy
+_reg_sign = laws.regularised_sign
+_traction = laws.traction_coefficient
+_pocket = laws.pocket_force
+_short = laws.short_bearing_forces
+_petroff = laws.petroff_torque
+_drag = laws.churning_drag
+_flat_gap = pocket_geometry.flat_wall_gap
+_arc = pocket_geometry.arc_wall
+
+# accumulator coordinates (energies, J)
+ACC_DRIVE, ACC_POCKET, ACC_RACE_IN, ACC_RACE_OUT, ACC_CHURN, ACC_GUIDE = range(6)
+N_ACC = 6
+ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+
+# per-roller record columns
+(R_FN_IN, R_FT_IN, R_U_IN, R_FN_OUT, R_FT_OUT, R_U_OUT) = range(6)
+R_FN_WALL = 6  # 4 columns a, b, c, d (arc pocket: a = leading arc, c = trailing arc)
+R_FT_WALL = 10  # 4 columns
+R_U_WALL = 14  # 4 columns
+R_F_DRAG, R_P_DRAG, R_P_POCKET, R_DELTA_IN, R_DELTA_OUT, R_GAP_MIN = range(18, 24)
+N_REC = 24
+REC_NAMES = (["Fn_in", "Ft_in", "u_in", "Fn_out", "Ft_out", "u_out"]
+             + [f"Fn_{w}" for w in "abcd"] + [f"Ft_{w}" for w in "abcd"] + [f"u_{w}" for w in "abcd"]
+             + ["F_drag", "P_drag", "P_pocket", "delta_in", "delta_out", "gap_min"])
+# global record entries
+(G_DRIVE_TORQUE, G_ELASTIC, G_GUIDE_FR, G_GUIDE_FT, G_GUIDE_FC, G_GUIDE_FRICTION, G_GUIDE_TORQUE,
+ G_GUIDE_U, G_GUIDE_EPS, G_P_GUIDE, G_P_RACE_IN, G_P_RACE_OUT) = range(12)
+N_GREC = 12
+GREC_NAMES = ("drive_torque", "elastic_energy", "guide_F_radial", "guide_F_tangential", "guide_F_contact",
+              "guide_F_friction", "guide_shear_torque", "guide_u_slide", "guide_eps", "P_guide",
+              "P_race_in", "P_race_out")
+# divergence flags: [code, body, contact, time]; code 1 = raceway/pocket/guide over limit
+FLAG_CONTACT_NAMES = ("inner raceway", "outer raceway", "pocket wall", "cage guide land")
+
+# parameter vector
+_P_NAMES = (
+    "Z", "r", "l", "rm", "R_in", "R_out", "K_race", "C_race", "K_pocket", "C_pocket",
+    "K_guide", "C_guide", "tA", "tB", "tC", "tD", "v_reg", "eta", "sigma", "delta_cl", "mu_n",
+    "k_couette", "v_shape", "alpha", "beta", "lim_out", "lim_in", "R_land", "c_guide",
+    "L_land", "n_lands", "delta_cg", "mu_guide", "inner_guided", "rho_mix", "C_D", "g",
+    "W", "m_ring", "m_roller", "m_cage", "pen_limit",
+)
+P = {name: i for i, name in enumerate(_P_NAMES)}
+N_PAR = len(_P_NAMES)
+
+
+def pack_parameters(p: BearingParams, d: Derived, penetration_limit: float = 50e-6) -> np.ndarray:
+    """All numbers the kernel needs, in SI, as one float64 vector (indices in ``P``)."""
+    g = p.geometry
+    vals = {
+        "Z": g.n_rollers, "r": d.roller_radius_m, "l": g.roller_length, "rm": 0.5 * d.pitch_diameter_m,
+        "R_in": 0.5 * d.inner_raceway_diameter_m, "R_out": 0.5 * d.outer_raceway_diameter_m,
+        "K_race": d.stiffness_raceway_N_m10_9, "C_race": d.damping_raceway,
+        "K_pocket": d.stiffness_pocket_N_m10_9, "C_pocket": d.damping_pocket,
+        "K_guide": d.stiffness_guide_N_m10_9, "C_guide": d.damping_guide,
+        "tA": p.raceway.traction_A, "tB": p.raceway.traction_B, "tC": p.raceway.traction_C,
+        "tD": p.raceway.traction_D, "v_reg": p.damping.friction_regularisation_speed,
+        "eta": d.viscosity_Pa_s, "sigma": p.pocket.clearance, "delta_cl": p.pocket.film_threshold,
+        "mu_n": p.pocket.boundary_friction, "k_couette": p.pocket.couette_coefficient,
+        "v_shape": 1.0 if p.pocket.shape == "v" else 0.0,
+        "alpha": math.radians(p.pocket.alpha_deg), "beta": math.radians(p.pocket.beta_deg),
+        "lim_out": d.arc_limit_outer_rad, "lim_in": d.arc_limit_inner_rad,
+        "R_land": 0.5 * d.guide_land_diameter_m, "c_guide": p.guide.clearance,
+        "L_land": p.guide.land_width, "n_lands": p.guide.n_lands, "delta_cg": p.guide.film_threshold,
+        "mu_guide": p.guide.friction, "inner_guided": 1.0 if p.guide.guidance == "inner" else 0.0,
+        "rho_mix": d.mixture_density_kg_m3, "C_D": p.lubricant.drag_coefficient,
+        "g": p.operating.gravity, "W": p.operating.radial_load, "m_ring": d.inner_ring_mass_kg,
+        "m_roller": d.roller_mass_kg, "m_cage": d.cage_mass_kg, "pen_limit": penetration_limit,
+    }
+    out = np.empty(N_PAR)
+    for k, i in P.items():
+        out[i] = float(vals[k])
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+@numba.njit(cache=True)
+def _guide_pair(xj, yj, vxj, vyj, wj, xb, yb, vxb, vyb, wb, par, out):
+    """Cage guide land between a journal (inside) and a bush (outside), eqs. (8), (9).
+
+    Writes into out: [Fjx, Fjy, Mj, Fbx, Fby, Mb, F_r, F_t, F_contact, F_friction, T_shear,
+    u_slide, eps, delta, delta_dot, elastic force]."""
+    c = par[28]
+    R = par[27]
+    L = par[29]
+    nl = par[30]
+    dcg = par[31]
+    eta = par[17]
+    ex = xj - xb
+    ey = yj - yb
+    en = math.sqrt(ex * ex + ey * ey + 1e-30)
+    ux = ex / en
+    uy = ey / en
+    vx = -uy
+    vy = ux
+    dex = vxj - vxb
+    dey = vyj - vyb
+    e_dot = ux * dex + uy * dey
+    whirl = _cross(ex, ey, dex, dey) / (en * en)
+    eps = en / c
+    eps_max = 1.0 - dcg / c
+    eps_h = min(eps, eps_max)
+    omega_eff = 0.5 * (wj + wb) - whirl
+    f_r, f_t = _short(eps_h, e_dot / c, omega_eff, eta, R, L, c)
+    f_r *= nl
+    f_t *= nl
+    # asperity contact beyond the film threshold (eq. 9)
+    delta = dcg - (c - en)
+    f_c = _hertz(delta, e_dot, par[10], par[11])
+    f_el = _hertz_el(delta, par[10])
+    # sliding at the contact point P = journal centre + R u
+    px = R * ux
+    py = R * uy
+    ujx = vxj - wj * py
+    ujy = vyj + wj * px
+    pbx = xj + px - xb
+    pby = yj + py - yb
+    ubx = vxb - wb * pby
+    uby = vyb + wb * pbx
+    u_sl = (ujx - ubx) * vx + (ujy - uby) * vy
+    f_fr = par[32] * f_c * _reg_sign(u_sl, par[16])
+    t_sh = nl * _petroff(eta, R, L, c, eps_h, wj - wb)
+    # forces on the journal: film (radial back, tangential ahead), contact, friction
+    fjx = -(f_r + f_c) * ux + f_t * vx - f_fr * vx
+    fjy = -(f_r + f_c) * uy + f_t * vy - f_fr * vy
+    mj = _cross(px, py, -f_fr * vx, -f_fr * vy) - t_sh
+    out[0] = fjx
+    out[1] = fjy
+    out[2] = mj
+    out[3] = -fjx
+    out[4] = -fjy
+    # the film force on the bush passes through its centre; friction acts at P
+    out[5] = _cross(pbx, pby, f_fr * vx, f_fr * vy) + t_sh
+    out[6] = f_r
+    out[7] = f_t
+    out[8] = f_c
+    out[9] = f_fr
+    out[10] = t_sh
+    out[11] = u_sl
+    out[12] = eps
+    out[13] = delta
+    out[14] = e_dot
+    out[15] = f_el
+
+
+@numba.njit(cache=True)
+def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
+    """Generalized forces F (all nodes, then accumulator powers) for state (q, qd).
+
+    q, qd are absolute coordinates [x, y, phi] per node.  With do_rec, per-roller values
+    go to rec (Z x N_REC) and global ones to grec.  A penetration beyond par[pen_limit]
+    sets flag = [1, body, contact, t] once."""
+    Z = int(par[0])
+    r = par[1]
+    l = par[2]
+    rm = par[3]
+    R_in = par[4]
+    R_out = par[5]
+    Kr = par[6]
+    Cr = par[7]
+    Kp = par[8]
+    Cp = par[9]
+    tA = par[12]
+    tB = par[13]
+    tC = par[14]
+    tD = par[15]
+    vreg = par[16]
+    eta = par[17]
+    sigma = par[18]
+    dcl = par[19]
+    mu_n = par[20]
+    kcou = par[21]
+    v_shape = par[22] > 0.5
+    alpha = par[23]
+    beta = par[24]
+    lim_out = par[25]
+    lim_in = par[26]
+    rho = par[34]
+    cd = par[35]
+    grav = par[36]
+    pen = par[41]
+    nr = Z + 2
+    ic = 3 * (Z + 1)
+    na = 3 * nr
+    for k in range(F.shape[0]):
+        F[k] = 0.0
+    xi = q[0]
+    yi = q[1]
+    vxi = qd[0]
+    vyi = qd[1]
+    wi = qd[2]
+    xc = q[ic]
+    yc = q[ic + 1]
+    thc = q[ic + 2]
+    vxc = qd[ic]
+    vyc = qd[ic + 1]
+    wc = qd[ic + 2]
+    p_pocket = 0.0
+    p_in = 0.0
+    p_out = 0.0
+    p_churn = 0.0
+    v_el = 0.0
+    # V-wall normals in the pocket frame (t, r)
+    sa = math.sin(alpha)
+    ca = math.cos(alpha)
+    sb = math.sin(beta)
+    cb = math.cos(beta)
+    wall_nt = (sa, sb, -sa, -sb)
+    wall_nr = (ca, -cb, ca, -cb)
+    two_pi_z = 2.0 * math.pi / Z
+    for j in range(Z):
+        k = 3 * (j + 1)
+        x = q[k]
+        y = q[k + 1]
+        vx = qd[k]
+        vy = qd[k + 1]
+        w = qd[k + 2]
+        fx = 0.0
+        fy = 0.0
+        m = 0.0
+        # ---------------- inner raceway (eq. 6, 7) ----------------
+        dx = x - xi
+        dy = y - yi
+        dist = math.sqrt(dx * dx + dy * dy)
+        nx = dx / dist
+        ny = dy / dist
+        delta = R_in + r - dist
+        ddot = -((vx - vxi) * nx + (vy - vyi) * ny)
+        fn = _hertz(delta, ddot, Kr, Cr)
+        fel = _hertz_el(delta, Kr)
+        # roller point at -r n, ring point at +R_in n; tangent t = (-ny, nx)
+        u = (vx + w * r * ny - (vxi - wi * R_in * ny)) * (-ny) + (vy - w * r * nx - (vyi + wi * R_in * nx)) * nx
+        ft = _traction(u, tA, tB, tC, tD, vreg) * fn
+        gx = fn * nx + ft * ny  # force on roller: +fn n - ft t
+        gy = fn * ny - ft * nx
+        fx += gx
+        fy += gy
+        m += _cross(-r * nx, -r * ny, gx, gy)
+        F[0] -= gx
+        F[1] -= gy
+        F[2] += _cross(R_in * nx, R_in * ny, -gx, -gy)
+        p_in += (fn - fel) * ddot + ft * u
+        v_el += _hertz_energy(delta, Kr)
+        if do_rec:
+            rec[j, 0] = fn
+            rec[j, 1] = ft
+            rec[j, 2] = u
+            rec[j, 21] = delta
+        if delta > pen and flag[0] == 0.0:
+            flag[0] = 1.0
+            flag[1] = j
+            flag[2] = 0.0
+            flag[3] = t
+        # ---------------- outer raceway (fixed ring at the origin) ----------------
+        dist = math.sqrt(x * x + y * y)
+        nx = x / dist
+        ny = y / dist
+        delta = dist + r - R_out
+        ddot = vx * nx + vy * ny
+        fn = _hertz(delta, ddot, Kr, Cr)
+        fel = _hertz_el(delta, Kr)
+        u = (vx - w * r * ny) * (-ny) + (vy + w * r * nx) * nx
+        ft = _traction(u, tA, tB, tC, tD, vreg) * fn
+        gx = -fn * nx + ft * ny
+        gy = -fn * ny - ft * nx
+        fx += gx
+        fy += gy
+        m += _cross(r * nx, r * ny, gx, gy)
+        p_out += (fn - fel) * ddot + ft * u
+        v_el += _hertz_energy(delta, Kr)
+        if do_rec:
+            rec[j, 3] = fn
+            rec[j, 4] = ft
+            rec[j, 5] = u
+            rec[j, 22] = delta
+        if delta > pen and flag[0] == 0.0:
+            flag[0] = 1.0
+            flag[1] = j
+            flag[2] = 1.0
+            flag[3] = t
+        # ---------------- pocket walls (eqs. 1-5) ----------------
+        th = thc + j * two_pi_z
+        erx = math.cos(th)
+        ery = math.sin(th)
+        etx = -ery
+        ety = erx
+        pcx = xc + rm * erx
+        pcy = yc + rm * ery
+        sx = x - pcx
+        sy = y - pcy
+        st = sx * etx + sy * ety
+        sr = sx * erx + sy * ery
+        gap_min = 1.0
+        p_pk = 0.0
+        nwall = 4 if v_shape else 2
+        for iw in range(nwall):
+            if v_shape:
+                n_t = wall_nt[iw]
+                n_r = wall_nr[iw]
+                gap = _flat_gap(st, sr, n_t, n_r, sigma)
+                slot = iw
+            else:
+                side = 1.0 if iw == 0 else -1.0
+                gap, n_t, n_r = _arc(st, sr, side, r, sigma, lim_out, lim_in)
+                slot = 2 * iw
+            gap_min = min(gap_min, gap)
+            nx = n_t * etx + n_r * erx
+            ny = n_t * ety + n_r * ery
+            tx = -ny
+            ty = nx
+            cpx = x + r * nx  # contact point
+            cpy = y + r * ny
+            vrx = vx - w * r * ny  # roller material point
+            vry = vy + w * r * nx
+            vwx = vxc - wc * (cpy - yc)  # cage material point
+            vwy = vyc + wc * (cpx - xc)
+            vpx = vx - wc * r * ny  # contact point (moves with the roller centre, turns with the cage)
+            vpy = vy + wc * r * nx
+            dvx = vrx - vwx
+            dvy = vry - vwy
+            gap_rate = -(dvx * nx + dvy * ny)
+            u_sl = dvx * tx + dvy * ty
+            u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty
+            f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, r, l, mu_n, kcou, vreg)
+            fel = _hertz_el(dcl - gap, Kp)
+            gx = -f_n * nx - f_t * tx
+            gy = -f_n * ny - f_t * ty
+            fx += gx
+            fy += gy
+            m += _cross(r * nx, r * ny, gx, gy)
+            F[ic] -= gx
+            F[ic + 1] -= gy
+            F[ic + 2] += _cross(cpx - xc, cpy - yc, -gx, -gy)
+            p_w = (f_n - fel) * (-gap_rate) + f_t * u_sl
+            p_pk += p_w
+            v_el += _hertz_energy(dcl - gap, Kp)
+            if do_rec:
+                rec[j, 6 + slot] = f_n
+                rec[j, 10 + slot] = f_t
+                rec[j, 14 + slot] = u_sl
+            if dcl - gap > pen and flag[0] == 0.0:
+                flag[0] = 1.0
+                flag[1] = j
+                flag[2] = 2.0
+                flag[3] = t
+        p_pocket += p_pk
+        # ---------------- oil churning (eq. 16 restored) ----------------
+        gx, gy = _drag(vx, vy, rho, cd, 2.0 * r, l)
+        fx += gx
+        fy += gy
+        pd = -(gx * vx + gy * vy)
+        p_churn += pd
+        # gravity
+        fy -= par[39] * grav
+        F[k] += fx
+        F[k + 1] += fy
+        F[k + 2] += m
+        if do_rec:
+            rec[j, 18] = math.sqrt(gx * gx + gy * gy)
+            rec[j, 19] = pd
+            rec[j, 20] = p_pk
+            rec[j, 23] = gap_min
+    # ---------------- cage guide land (eqs. 8, 9) ----------------
+    go = np.empty(16)
+    if par[33] > 0.5:  # inner-ring land is the journal, the cage the bush
+        _guide_pair(xi, yi, vxi, vyi, wi, xc, yc, vxc, vyc, wc, par, go)
+        F[0] += go[0]
+        F[1] += go[1]
+        F[2] += go[2]
+        F[ic] += go[3]
+        F[ic + 1] += go[4]
+        F[ic + 2] += go[5]
+        p_bodies = go[0] * vxi + go[1] * vyi + go[2] * wi + go[3] * vxc + go[4] * vyc + go[5] * wc
+    else:  # the cage is the journal inside the fixed outer-ring land
+        _guide_pair(xc, yc, vxc, vyc, wc, 0.0, 0.0, 0.0, 0.0, 0.0, par, go)
+        F[ic] += go[0]
+        F[ic + 1] += go[1]
+        F[ic + 2] += go[2]
+        p_bodies = go[0] * vxc + go[1] * vyc + go[2] * wc
+    p_guide = -p_bodies - go[15] * go[14]
+    v_el += _hertz_energy(go[13], par[10])
+    if go[13] > pen and flag[0] == 0.0:
+        flag[0] = 1.0
+        flag[1] = Z
+        flag[2] = 3.0
+        flag[3] = t
+    # gravity and radial load on the rings and cage
+    F[1] -= par[38] * grav + par[37]
+    F[ic + 1] -= par[40] * grav
+    # prescribed inner-ring speed: the drive torque cancels every other moment on it
+    m_drive = -F[2]
+    F[2] = 0.0
+    F[na + 0] = m_drive * wi
+    F[na + 1] = p_pocket
+    F[na + 2] = p_in
+    F[na + 3] = p_out
+    F[na + 4] = p_churn
+    F[na + 5] = p_guide
+    if do_rec:
+        grec[0] = m_drive
+        grec[1] = v_el
+        grec[2] = go[6]
+        grec[3] = go[7]
+        grec[4] = go[8]
+        grec[5] = go[9]
+        grec[6] = go[10]
+        grec[7] = go[11]
+        grec[8] = go[12]
+        grec[9] = p_guide
+        grec[10] = p_in
+        grec[11] = p_out
+
+
+def make_buffers(n_rollers: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Force vector, per-roller record, global record and divergence flag arrays."""
+    n = 3 * (n_rollers + 2) + N_ACC
+    return np.zeros(n), np.zeros((n_rollers, N_REC)), np.zeros(N_GREC), np.zeros(4)

@@ -1,0 +1,199 @@
+"""Quantities derived from :class:`~models.parameters.BearingParams` (one place each).
+
+Geometry (docs/model.md §1): Table 1's 100/140 mm are the bore and outside diameter;
+the pitch diameter is their mean, d_m = 120 mm, and the raceways lie one roller
+diameter apart around it, opened by half the diametral clearance on each side.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from .parameters import BearingParams, Material
+
+# Palmgren's line-contact approach, delta[mm] = 3.84e-5 Q[N]^0.9 / l[mm]^0.8 (Palmgren,
+# Ball and Roller Bearing Engineering, 1959; Harris & Kotzalas, Essential Concepts of
+# Bearing Technology, 2007, eq. 6.3x), holds for steel on steel, E = 206 GPa, nu = 0.3.
+# Written with the effective modulus E* it reads delta = c_P Q^0.9 / (E*^0.9 l^0.8) with
+# the dimensionless c_P below, which carries the formula to other material pairs.
+PALMGREN_E_STAR_REF_N_MM2 = 2.06e5 / (2.0 * (1.0 - 0.3**2))
+PALMGREN_C = 3.84e-5 * PALMGREN_E_STAR_REF_N_MM2**0.9
+
+
+def effective_modulus(a: Material, b: Material) -> float:
+    """E* with 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b (Johnson, Contact Mechanics, eq. 4.22)."""
+    return 1.0 / ((1.0 - a.poisson_ratio**2) / a.youngs_modulus
+                  + (1.0 - b.poisson_ratio**2) / b.youngs_modulus)
+
+
+def line_contact_stiffness(e_star: float, length: float) -> float:
+    """K of F = K delta^(10/9) for a line contact of the given length (Palmgren, in E*).
+
+    Inverting delta = c_P F^0.9 / (E*^0.9 l^0.8):  K = E* l^(8/9) / c_P^(10/9).
+    """
+    return e_star * length ** (8.0 / 9.0) / PALMGREN_C ** (10.0 / 9.0)
+
+
+def lee_wang_damping(stiffness: float, restitution: float, reference_speed: float) -> float:
+    """C of F = K d^n + C d^n d' (eq. 6): C = 3 K (1 - e) / (4 v0) (Lee & Wang 1983)."""
+    return 0.75 * stiffness * (1.0 - restitution) / reference_speed
+
+
+def viscosity_at(p: BearingParams) -> float:
+    """Reynolds' viscosity-temperature law eta = eta0 exp(-beta (T - T0)) (Table 3's beta)."""
+    lub = p.lubricant
+    return lub.viscosity * math.exp(-lub.temperature_viscosity
+                                    * (lub.temperature_C - lub.reference_temperature_C))
+
+
+def dowson_higginson_min_film(radius_x: float, entrainment_speed: float, load_per_length: float,
+                              viscosity: float, pressure_viscosity: float, e_star: float) -> float:
+    """Minimum EHL film thickness of a line contact (Dowson & Higginson 1977):
+    h_min / R = 2.65 U^0.7 G^0.54 W^-0.13, U = eta0 u / (E' R), G = alpha E', W = w / (E' R),
+    with E' = 2 E* and u the mean (entrainment) speed."""
+    e_prime = 2.0 * e_star
+    u_dimless = viscosity * abs(entrainment_speed) / (e_prime * radius_x)
+    g_dimless = pressure_viscosity * e_prime
+    w_dimless = max(load_per_length, 1e-12) / (e_prime * radius_x)
+    return radius_x * 2.65 * u_dimless**0.7 * g_dimless**0.54 * w_dimless**-0.13
+
+
+@dataclass(frozen=True)
+class Derived:
+    pitch_diameter_m: float
+    inner_raceway_diameter_m: float
+    outer_raceway_diameter_m: float
+    roller_radius_m: float
+    roller_mass_kg: float
+    roller_inertia_kg_m2: float
+    cage_mass_kg: float
+    cage_inertia_kg_m2: float
+    inner_ring_mass_kg: float
+    inner_ring_inertia_kg_m2: float
+    guide_land_diameter_m: float
+    e_star_roller_ring_Pa: float
+    e_star_roller_cage_Pa: float
+    stiffness_raceway_N_m10_9: float
+    stiffness_pocket_N_m10_9: float
+    stiffness_guide_N_m10_9: float
+    damping_raceway: float
+    damping_pocket: float
+    damping_guide: float
+    viscosity_Pa_s: float
+    mixture_density_kg_m3: float
+    inner_speed_rad_s: float
+    epicyclic_cage_speed_rad_s: float
+    epicyclic_roller_speed_rad_s: float
+    centrifugal_force_N: float
+    stribeck_max_roller_load_N: float
+    film_inner_min_m: float
+    film_outer_min_m: float
+    arc_limit_outer_rad: float
+    arc_limit_inner_rad: float
+
+    def to_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def derive(p: BearingParams) -> Derived:
+    g = p.geometry
+    D = g.roller_diameter
+    r = 0.5 * D
+    dm = 0.5 * (g.bore_diameter + g.outside_diameter)
+    d_in = dm - D - 0.5 * p.raceway.radial_clearance
+    d_out = dm + D + 0.5 * p.raceway.radial_clearance
+
+    rho_r = p.materials.rollers.density
+    m_r = rho_r * math.pi * r**2 * g.roller_length
+    i_r = 0.5 * m_r * r**2
+
+    # cage: annulus of the cage width, less the pockets (each a (D + 2 sigma) x t x l box
+    # at the pitch radius)
+    rho_c = p.materials.cage.density
+    ro, ri = 0.5 * g.cage_outer_diameter, 0.5 * g.cage_inner_diameter
+    t = ro - ri
+    pocket_volume = (D + 2.0 * p.pocket.clearance) * t * g.roller_length
+    m_c = rho_c * (math.pi * (ro**2 - ri**2) * g.cage_width - g.n_rollers * pocket_volume)
+    i_c = rho_c * (0.5 * math.pi * (ro**4 - ri**4) * g.cage_width
+                   - g.n_rollers * pocket_volume * (0.5 * (ro + ri)) ** 2)
+
+    # inner ring: bore to raceway, full width (ribs neglected)
+    rho_i = p.materials.rings.density
+    rb = 0.5 * g.bore_diameter
+    m_i = rho_i * math.pi * ((0.5 * d_in) ** 2 - rb**2) * g.width
+    i_i = 0.5 * m_i * ((0.5 * d_in) ** 2 + rb**2)
+
+    gd = p.guide
+    if gd.land_diameter is not None:
+        d_land = gd.land_diameter
+    elif gd.guidance == "inner":
+        d_land = g.cage_inner_diameter - 2.0 * gd.clearance
+    else:
+        d_land = g.cage_outer_diameter + 2.0 * gd.clearance
+
+    es_rr = effective_modulus(p.materials.rollers, p.materials.rings)
+    es_rc = effective_modulus(p.materials.rollers, p.materials.cage)
+    es_cr = effective_modulus(p.materials.cage, p.materials.rings)
+    k_race = line_contact_stiffness(es_rr, g.roller_length)
+    k_pocket = line_contact_stiffness(es_rc, g.roller_length)
+    k_guide = gd.n_lands * line_contact_stiffness(es_cr, gd.land_width)
+    dmp = p.damping
+
+    eta = viscosity_at(p)
+    lub = p.lubricant
+    rho_mix = lub.oil_volume_fraction * lub.density + (1.0 - lub.oil_volume_fraction) * lub.air_density
+
+    w_i = p.operating.inner_speed_rpm * 2.0 * math.pi / 60.0
+    w_c = 0.5 * w_i * (1.0 - D / dm)
+    w_r = -0.5 * w_i * (dm / D - 1.0)
+    f_cf = m_r * w_c**2 * 0.5 * dm
+    q_max = 4.08 * p.operating.radial_load / g.n_rollers  # Stribeck, zero clearance
+
+    # EHL film at the nominal loads: entrainment speed |w_r| r at both raceways (pure rolling)
+    u_e = abs(w_r) * r
+    rx_in = r * 0.5 * d_in / (r + 0.5 * d_in)
+    rx_out = r * 0.5 * d_out / (0.5 * d_out - r)
+    h_in = dowson_higginson_min_film(rx_in, u_e, max(q_max, 1e-3) / g.roller_length, eta,
+                                     lub.pressure_viscosity, es_rr)
+    h_out = dowson_higginson_min_film(rx_out, u_e, (q_max + f_cf) / g.roller_length, eta,
+                                      lub.pressure_viscosity, es_rr)
+
+    # arc pocket: the arc exists only across the cage ring's radial extent
+    rm = 0.5 * dm
+    r_arc = r + p.pocket.clearance
+    lim_out = math.asin(min(1.0, (ro - rm) / r_arc))
+    lim_in = math.asin(min(1.0, (rm - ri) / r_arc))
+
+    return Derived(
+        pitch_diameter_m=dm,
+        inner_raceway_diameter_m=d_in,
+        outer_raceway_diameter_m=d_out,
+        roller_radius_m=r,
+        roller_mass_kg=m_r,
+        roller_inertia_kg_m2=i_r,
+        cage_mass_kg=m_c,
+        cage_inertia_kg_m2=i_c,
+        inner_ring_mass_kg=m_i,
+        inner_ring_inertia_kg_m2=i_i,
+        guide_land_diameter_m=d_land,
+        e_star_roller_ring_Pa=es_rr,
+        e_star_roller_cage_Pa=es_rc,
+        stiffness_raceway_N_m10_9=k_race,
+        stiffness_pocket_N_m10_9=k_pocket,
+        stiffness_guide_N_m10_9=k_guide,
+        damping_raceway=lee_wang_damping(k_race, dmp.restitution, dmp.reference_speed),
+        damping_pocket=lee_wang_damping(k_pocket, dmp.restitution, dmp.reference_speed),
+        damping_guide=lee_wang_damping(k_guide, dmp.restitution, dmp.reference_speed),
+        viscosity_Pa_s=eta,
+        mixture_density_kg_m3=rho_mix,
+        inner_speed_rad_s=w_i,
+        epicyclic_cage_speed_rad_s=w_c,
+        epicyclic_roller_speed_rad_s=w_r,
+        centrifugal_force_N=f_cf,
+        stribeck_max_roller_load_N=q_max,
+        film_inner_min_m=h_in,
+        film_outer_min_m=h_out,
+        arc_limit_outer_rad=lim_out,
+        arc_limit_inner_rad=lim_in,
+    )
