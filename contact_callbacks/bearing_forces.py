@@ -70,7 +70,7 @@ _P_NAMES = (
     "K_guide", "C_guide", "tA", "tB", "tC", "tD", "v_reg", "eta", "sigma", "delta_cl", "mu_n",
     "k_couette", "v_shape", "alpha", "beta", "lim_out", "lim_in", "R_land", "c_guide",
     "L_land", "n_lands", "delta_cg", "mu_guide", "inner_guided", "rho_mix", "C_D", "g",
-    "W", "m_ring", "m_roller", "m_cage", "pen_limit",
+    "W", "m_ring", "m_roller", "m_cage", "pen_limit", "shear_fraction",
 )
 P = {name: i for i, name in enumerate(_P_NAMES)}
 N_PAR = len(_P_NAMES)
@@ -98,6 +98,7 @@ def pack_parameters(p: BearingParams, d: Derived, penetration_limit: float = 50e
         "rho_mix": d.mixture_density_kg_m3, "C_D": p.lubricant.drag_coefficient,
         "g": p.operating.gravity, "W": p.operating.radial_load, "m_ring": d.inner_ring_mass_kg,
         "m_roller": d.roller_mass_kg, "m_cage": d.cage_mass_kg, "pen_limit": penetration_limit,
+        "shear_fraction": p.guide.shear_film_fraction,
     }
     out = np.empty(N_PAR)
     for k, i in P.items():
@@ -154,8 +155,9 @@ def _guide_pair(xj, yj, vxj, vyj, wj, xb, yb, vxb, vyb, wb, par, out):
     ubx = vxb - wb * pby
     uby = vyb + wb * pbx
     u_sl = (ujx - ubx) * vx + (ujy - uby) * vy
-    f_fr = par[32] * f_c * _reg_sign(u_sl, par[16])
-    t_sh = nl * _petroff(eta, R, L, c, eps_h, wj - wb)
+    # land friction mu F_b on film and asperity load (eqs. 9, 17)
+    f_fr = par[32] * (math.sqrt(f_r * f_r + f_t * f_t) + f_c) * _reg_sign(u_sl, par[16])
+    t_sh = par[42] * nl * _petroff(eta, R, L, c, eps_h, wj - wb)
     # forces on the journal: film (radial back, tangential ahead), contact, friction
     fjx = -(f_r + f_c) * ux + f_t * vx - f_fr * vx
     fjy = -(f_r + f_c) * uy + f_t * vy - f_fr * vy

@@ -200,6 +200,11 @@ class Guide:
     n_lands: int = 2  # one land on each side of the rollers
     film_threshold: float = 2.5e-6  # Delta_cg, as Delta_cl
     friction: float = 0.16  # mu of eqs. (9), (17): the paper uses mu_n for the cage too
+    # Fraction of the land circumference whose full Couette film shears the cage
+    # (Petroff torque).  The paper's land friction is eq. (17)'s mu F_b only; a fully
+    # flooded film (1.0) would add about 2.3 kW at the default case, more than the
+    # paper's whole loss, so the paper evidently omits it: 0 by default.
+    shear_film_fraction: float = 0.0
 
     def __post_init__(self) -> None:
         if self.guidance not in ("inner", "outer"):
@@ -212,6 +217,7 @@ class Guide:
             raise ParameterError(f"guide.n_lands must be an integer >= 1, got {self.n_lands!r}")
         _positive("guide.film_threshold", self.film_threshold)
         _non_negative("guide.friction", self.friction)
+        _in_closed("guide.shear_film_fraction", self.shear_film_fraction, 0.0, 1.0)
         if self.film_threshold >= self.clearance:
             raise ParameterError("guide.film_threshold must be smaller than guide.clearance")
 
