@@ -20,7 +20,6 @@ import math
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import exudyn as exu
 import exudyn.itemInterface as eii
@@ -31,32 +30,11 @@ from contact_callbacks import bearing_forces as bf
 from .derived import Derived, derive
 from .initial_state import quasi_static_state
 from .parameters import BearingParams
+from .recording import Recording
 
 
 class DivergenceError(RuntimeError):
     """The state left the physical range; the message names time, body and contact."""
-
-
-@dataclass
-class Recording:
-    """Values recorded at accepted steps (every ``record_every`` steps)."""
-
-    t: list[float] = field(default_factory=list)
-    q: list[np.ndarray] = field(default_factory=list)
-    qd: list[np.ndarray] = field(default_factory=list)
-    acc: list[np.ndarray] = field(default_factory=list)
-    rec: list[np.ndarray] = field(default_factory=list)
-    grec: list[np.ndarray] = field(default_factory=list)
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {
-            "t": np.asarray(self.t),
-            "q": np.asarray(self.q),
-            "qd": np.asarray(self.qd),
-            "acc": np.asarray(self.acc),
-            "rec": np.asarray(self.rec, dtype=np.float32) if self.rec else np.zeros((0, 0, bf.N_REC)),
-            "grec": np.asarray(self.grec),
-        }
 
 
 class ExudynBearing:
