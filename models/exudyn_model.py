@@ -42,7 +42,7 @@ class ExudynBearing:
 
     def __init__(self, params: BearingParams, step: float = 1.0e-6, record_period: float = 2.0e-5,
                  speed_fraction: float = 1.0, q0: np.ndarray | None = None,
-                 v0: np.ndarray | None = None, sensors: bool = True) -> None:
+                 v0: np.ndarray | None = None, sensors: bool = True, penetration_limit: float = 50e-6) -> None:
         if not (step > 0 and math.isfinite(step)):
             raise ValueError(f"step must be > 0, got {step!r}")
         self.params = params
@@ -51,7 +51,7 @@ class ExudynBearing:
         self.record_every = max(1, int(round(record_period / step)))
         self.z = params.geometry.n_rollers
         self.n_nodes = self.z + 2
-        self.par = bf.pack_parameters(params, self.derived)
+        self.par = bf.pack_parameters(params, self.derived, penetration_limit)
         self.F, self.rec_buf, self.grec_buf, self.flag = bf.make_buffers(self.z)
         if q0 is None or v0 is None:
             q0, v0, _ = quasi_static_state(params, self.derived, speed_fraction)
@@ -159,8 +159,11 @@ class ExudynBearing:
         record_every = self.record_every
         t_wall0 = time.perf_counter()
         t_final = s.timeIntegration.endTime
+        start_time = 0.0
 
         def post_step(mbs_, t):
+            if t <= start_time:  # Exudyn calls it once before the first step
+                return True
             state["step"] += 1
             if state["step"] % record_every:
                 return True

@@ -1,0 +1,167 @@
+"""Post-processing of a recorded run: stable stage, power loss (eqs. 14-18), energy audit.
+
+Means of powers come from the energy accumulators (integrated with the same RK4 stages as
+the motion), so a window mean is exact: (E(t1) - E(t0)) / (t1 - t0).  The paper's
+formulas (eqs. 14-18) are evaluated on the recorded samples and averaged over the window.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from contact_callbacks import bearing_forces as bf
+
+from .derived import Derived
+from .parameters import BearingParams
+
+COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+
+
+@dataclass(frozen=True)
+class StableWindow:
+    t0: float
+    t1: float
+    i0: int
+    i1: int
+    converged: bool
+    criterion: str
+
+
+def _index_at(t: np.ndarray, time: float) -> int:
+    return int(np.clip(np.searchsorted(t, time - 1e-12), 0, len(t) - 1))
+
+
+def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i1: int) -> tuple[float, float]:
+    """(mean total dissipated power, mean cage speed) over samples i0..i1."""
+    dt = t[i1] - t[i0]
+    if dt <= 0:
+        return math.nan, math.nan
+    return float(np.sum(acc[i1, 1:] - acc[i0, 1:]) / dt), float((theta_c[i1] - theta_c[i0]) / dt)
+
+
+def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
+                         fraction: float = 0.25, min_window: float = 2.0e-3) -> StableWindow:
+    """The stable stage: the last window of length L = max(min_window, fraction * t_end) is
+    accepted when its mean total dissipated power and mean cage speed both differ from the
+    previous window of the same length by less than ``tol`` (relative).  Because L grows
+    with the run, a slow drift is caught rather than mistaken for a plateau."""
+    t_end = float(t[-1])
+    length = max(min_window, fraction * t_end)
+    crit = (f"|mean(last {fraction:.0%} of run) - mean(the {fraction:.0%} before)| < {tol:.0%} "
+            "for total dissipated power and cage speed")
+    if t_end < 2.0 * length or len(t) < 4:
+        i0 = 0
+        return StableWindow(float(t[i0]), t_end, i0, len(t) - 1, False, crit)
+    i2 = len(t) - 1
+    i1 = _index_at(t, t_end - length)
+    i0 = _index_at(t, t_end - 2.0 * length)
+    p1, w1 = window_means(t, acc, theta_c, i0, i1)
+    p2, w2 = window_means(t, acc, theta_c, i1, i2)
+    ok = (abs(p2 - p1) <= tol * abs(p2)) and (abs(w2 - w1) <= tol * max(abs(w2), 1e-9))
+    return StableWindow(float(t[i1]), t_end, i1, i2, bool(ok), crit)
+
+
+def kinetic_energy(q: np.ndarray, qd: np.ndarray, d: Derived, z: int) -> np.ndarray:
+    m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
+    inertia = np.array([d.inner_ring_inertia_kg_m2] + [d.roller_inertia_kg_m2] * z + [d.cage_inertia_kg_m2])
+    v = qd.reshape(qd.shape[0], z + 2, 3)
+    return 0.5 * np.sum(m * (v[..., 0] ** 2 + v[..., 1] ** 2) + inertia * v[..., 2] ** 2, axis=1)
+
+
+def potential_energy(q: np.ndarray, p: BearingParams, d: Derived, z: int) -> np.ndarray:
+    """Gravity on every body and the radial load (a constant force -W e_y on the inner ring)."""
+    m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
+    y = q.reshape(q.shape[0], z + 2, 3)[..., 1]
+    return p.operating.gravity * (y @ m) + p.operating.radial_load * y[:, 0]
+
+
+def energy_audit(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, i0: int, i1: int) -> dict[str, float]:
+    """Drive work = dissipation + change of kinetic, elastic and potential energy, over i0..i1."""
+    z = p.geometry.n_rollers
+    q, qd, acc, grec = arr["q"], arr["qd"], arr["acc"], arr["grec"]
+    ke = kinetic_energy(q[[i0, i1]], qd[[i0, i1]], d, z)
+    pe = potential_energy(q[[i0, i1]], p, d, z)
+    el = grec[[i0, i1], bf.G_ELASTIC]
+    w_drive = float(acc[i1, 0] - acc[i0, 0])
+    diss = float(np.sum(acc[i1, 1:] - acc[i0, 1:]))
+    d_ke, d_pe, d_el = float(ke[1] - ke[0]), float(pe[1] - pe[0]), float(el[1] - el[0])
+    residual = w_drive - diss - d_ke - d_pe - d_el
+    scale = max(abs(w_drive), abs(diss), 1e-30)
+    return {"drive_work_J": w_drive, "dissipated_J": diss, "delta_kinetic_J": d_ke, "delta_potential_J": d_pe,
+            "delta_elastic_J": d_el, "residual_J": residual, "relative_residual": residual / scale}
+
+
+def paper_power_series(arr: dict[str, np.ndarray], p: BearingParams, d: Derived) -> dict[str, np.ndarray]:
+    """Eqs. (14)-(18) evaluated at each recorded sample.
+
+    (14) pocket: sum over rollers and walls of 1/2 D_r |omega_m| |T_n| (omega_m the roller's
+         spin, as printed); (15) raceways: sum |T_N V_N| with the sliding speed V_N;
+    (16) churning, restored: sum 1/2 rho_e C_D D l |v|^3; (17) guide: 1/2 D_b |F_friction|
+    |omega_b - omega_ring| with the land friction mu F_b; (18) their sum."""
+    z = p.geometry.n_rollers
+    rec = arr["rec"].astype(float)
+    qd = arr["qd"].reshape(len(arr["t"]), z + 2, 3)
+    spin = np.abs(qd[:, 1:z + 1, 2])
+    t_walls = np.abs(rec[:, :, bf.R_FT_WALL:bf.R_FT_WALL + 4]).sum(axis=2)
+    pocket = np.sum(0.5 * p.geometry.roller_diameter * spin * t_walls, axis=1)
+    race_in = np.sum(np.abs(rec[:, :, bf.R_FT_IN] * rec[:, :, bf.R_U_IN]), axis=1)
+    race_out = np.sum(np.abs(rec[:, :, bf.R_FT_OUT] * rec[:, :, bf.R_U_OUT]), axis=1)
+    churn = np.sum(rec[:, :, bf.R_P_DRAG], axis=1)
+    land = qd[:, 0, 2] if p.guide.guidance == "inner" else np.zeros(len(arr["t"]))
+    guide = 0.5 * d.guide_land_diameter_m * np.abs(arr["grec"][:, bf.G_GUIDE_FRICTION]) * np.abs(qd[:, -1, 2] - land)
+    total = pocket + race_in + race_out + churn + guide
+    return {"pocket": pocket, "raceway_inner": race_in, "raceway_outer": race_out, "churning": churn,
+            "cage_guide": guide, "total": total}
+
+
+def summarise(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, window: StableWindow,
+              steps: int, step: float, wall: float) -> dict[str, Any]:
+    """The summary.json content (see README / docs/model.md for the keys)."""
+    z = p.geometry.n_rollers
+    t, acc = arr["t"], arr["acc"]
+    i0, i1 = window.i0, window.i1
+    dt = t[i1] - t[i0]
+    diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
+    diss["total"] = float(sum(diss.values()))
+    paper = paper_power_series(arr, p, d)
+    sl = slice(i0, i1 + 1)
+    power = {k: float(np.mean(v[sl])) for k, v in paper.items()}
+    theta_c = arr["q"][:, -1]
+    w_c = float((theta_c[i1] - theta_c[i0]) / dt)
+    w_epi = d.epicyclic_cage_speed_rad_s
+    rec = arr["rec"][sl].astype(float)
+    walls = {w: float(np.max(rec[:, :, bf.R_FN_WALL + k])) for k, w in enumerate("abcd")}
+    audit = energy_audit(arr, p, d, i0, i1)
+    roller_spin = arr["qd"][sl].reshape(-1, z + 2, 3)[:, 1:z + 1, 2]
+    return {
+        "inputs": p.to_dict(),
+        "derived": d.to_dict(),
+        "stable_window_s": [float(t[i0]), float(t[i1])],
+        "stable_converged": window.converged,
+        "stable_criterion": window.criterion,
+        "power_loss_W": power,
+        "dissipated_power_W": diss,
+        "drive_power_W": float((acc[i1, 0] - acc[i0, 0]) / dt),
+        "energy_residual": audit["relative_residual"],
+        "energy_audit": audit,
+        "cage_speed_rad_s": w_c,
+        "epicyclic_cage_speed_rad_s": w_epi,
+        "cage_slip": float(1.0 - w_c / w_epi) if w_epi else math.nan,
+        "roller_mean_spin_rad_s": float(np.mean(roller_spin)),
+        "inner_ring_speed_rad_s": [float(np.min(arr["qd"][:, 2])), float(np.max(arr["qd"][:, 2]))],
+        "roller_mean_force_N": {"inner": rec[:, :, bf.R_FN_IN].mean(axis=0).tolist(),
+                                "outer": rec[:, :, bf.R_FN_OUT].mean(axis=0).tolist()},
+        "pocket_wall_max_force_N": walls,
+        "cage_guide_mean_force_N": float(np.mean(np.hypot(arr["grec"][sl, bf.G_GUIDE_FR],
+                                                         arr["grec"][sl, bf.G_GUIDE_FT])
+                                                + arr["grec"][sl, bf.G_GUIDE_FC])),
+        "steps": int(steps),
+        "step_s": float(step),
+        "wall_s": float(wall),
+        "ms_per_step": float(1e3 * wall / max(steps, 1)),
+        "simulated_s": float(t[-1]),
+    }
