@@ -151,8 +151,8 @@ class ExudynBearing:
         s.timeIntegration.explicit.computeEndOfStepAccelerations = False
         s.solution.file.write = False
         s.solution.sensors.writePeriod = self.record_every * self.step
-        s.displayStatistics = False
-        s.displayComputationTime = False
+        s.show.statistics = False
+        s.show.computationTime = False
         state = {"step": 0, "next_check": check_every, "failure": None, "last_print": 0.0}
         sysdata = mbs.systemData
         cfg = exu.ConfigurationType.Current

@@ -1,0 +1,653 @@
+"""Independent hand-written ODE of the bearing (cross-check of :mod:`models.exudyn_model`).
+
+Nothing here imports Exudyn or :mod:`contact_callbacks.bearing_forces`.  Only the contact
+*laws* are shared (:mod:`contact_callbacks.laws`, :mod:`contact_callbacks.pocket_geometry`,
+numba ``register_jitable`` functions); the kinematics, frames, assembly and integration are
+written again, in a different form:
+
+* every interaction is a pair of material points on two bodies; a force ``F`` applied at a
+  lever ``l`` from a body's centre adds ``F`` and ``l x F`` to that body
+  (:func:`_apply`), and the power of an interaction is computed from the forces and the
+  velocities of the material points it acts on (``F . (v_A - v_B)``), not from slip
+  formulas;
+* the pocket is handled in the cage's body frame: a rotation matrix ``R(theta_j)`` takes the
+  roller offset and the relative velocity (in the rotating frame) into pocket coordinates
+  ``(t, r)``; wall gaps, normals, sliding and entrainment speeds are formed there and the
+  forces rotated back;
+* the state is first order, ``y = [q, v, E]``, integrated with a classical fixed-step RK4
+  compiled with numba.
+
+Newton-Euler equations (the paper's eqs. 10-13 corrected).  With ``F_k``, ``M_k`` the sums of
+all forces and moments (about the body's centre of mass) acting on body ``k``:
+
+* roller i:  ``m_r r_i'' = F_i``,  ``I_r phi_i'' = M_i`` -- eq. (11) writes ``phi'`` for the
+  angular acceleration, eq. (10) multiplies wall d's normal by ``F_cri`` instead of
+  ``F_dri`` and mixes the signs of the traction terms; here every force carries its own
+  direction from the contact geometry, and the moment of a force at the roller surface is
+  ``(r n) x F``;
+* cage:  ``m_c r_c'' = F_guide + sum_i(-F_pocket,i) - m_c g e_y``,
+  ``I_c psi'' = sum_i (p_i - r_c) x (-F_pocket,i) + M_guide`` -- eq. (13) subtracts ``m_b g``
+  from a moment (gravity has no moment about the centre of mass) and uses approximate lever
+  arms; here the lever is the exact contact point;
+* inner ring: ``m_i r_ir'' = F_ring - (W + m_i g) e_y`` with the rotation prescribed at
+  constant speed: ``phi_ir'' = 0`` and the drive torque is the reaction
+  ``T_drive = -M_ring`` (its power ``T_drive w_i`` is the drive work rate).
+
+Dissipation of an interaction = -(power of its forces on all bodies) - (rate of its elastic
+energy); the six rates are integrated as extra states with the same RK4 stages.
+
+Why fixed-step RK4: the Hertz contacts (K ~ 1e9 N/m^(10/9)) and the pocket films make the
+system stiff with frequent impacts; an adaptive explicit scheme spends its effort in step
+rejections around each impact and an implicit one needs a Jacobian of non-smooth laws.  A
+fixed step of 1 us is well inside RK4's stability limit for these contacts, costs a known
+number of force evaluations, and is exactly the scheme of the Exudyn model (RK44 at the
+same step), so the two trajectories can be compared step for step.  ``integrator='LSODA'``
+or ``'RK45'`` (scipy ``solve_ivp``) is offered for short horizons.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from contact_callbacks import laws, pocket_geometry
+
+from .derived import Derived, derive
+from .initial_state import quasi_static_state
+from .parameters import BearingParams
+
+_hertz = laws.hertz_lee_wang
+_hertz_el = laws.hertz_elastic_force
+_hertz_energy = laws.hertz_elastic_energy
+_sign = laws.regularised_sign
+_traction = laws.traction_coefficient
+_pocket = laws.pocket_force
+_short = laws.short_bearing_forces
+_petroff = laws.petroff_torque
+_drag = laws.churning_drag
+_flat_gap = pocket_geometry.flat_wall_gap
+_arc = pocket_geometry.arc_wall
+
+# energy accumulators, in the order of models.exudyn_model (contact_callbacks.bearing_forces.ACC_NAMES)
+ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+N_ACC = 6
+E_DRIVE, E_POCKET, E_RIN, E_ROUT, E_CHURN, E_GUIDE = range(N_ACC)
+# per-roller record columns (same meaning and order as bearing_forces.REC_NAMES)
+REC_NAMES = (["Fn_in", "Ft_in", "u_in", "Fn_out", "Ft_out", "u_out"]
+             + [f"Fn_{w}" for w in "abcd"] + [f"Ft_{w}" for w in "abcd"] + [f"u_{w}" for w in "abcd"]
+             + ["F_drag", "P_drag", "P_pocket", "delta_in", "delta_out", "gap_min"])
+N_REC = len(REC_NAMES)
+GREC_NAMES = ("drive_torque", "elastic_energy", "guide_F_radial", "guide_F_tangential", "guide_F_contact",
+              "guide_F_friction", "guide_shear_torque", "guide_u_slide", "guide_eps", "P_guide",
+              "P_race_in", "P_race_out")
+N_GREC = len(GREC_NAMES)
+CONTACT_NAMES = ("inner raceway", "outer raceway", "pocket wall", "cage guide land", "state not finite")
+
+# parameter vector of this model (its own layout)
+(Q_Z, Q_R, Q_L, Q_RM, Q_RIN, Q_ROUT, Q_KR, Q_CR, Q_KP, Q_CP, Q_KG, Q_CG, Q_TA, Q_TB, Q_TC, Q_TD,
+ Q_VREG, Q_ETA, Q_SIG, Q_DCL, Q_MUN, Q_KCOU, Q_VSHAPE, Q_ALPHA, Q_BETA, Q_LIMO, Q_LIMI, Q_RLAND,
+ Q_CLAND, Q_LLAND, Q_NLAND, Q_DCG, Q_MUG, Q_INNER, Q_RHO, Q_CD, Q_G, Q_W, Q_MI, Q_II, Q_MR, Q_IR,
+ Q_MC, Q_IC, Q_PEN, Q_SHEAR, Q_TSCALE, Q_DSCALE) = range(48)
+N_Q = 48
+PERTURB_KEYS = ("traction", "pocket_stiffness", "raceway_stiffness", "guide_friction", "drag",
+                "pocket_friction")
+
+
+class OdeDivergenceError(RuntimeError):
+    """The state left the physical range; the message names time, body and contact."""
+
+
+@dataclass
+class Recording:
+    """Same fields and ``arrays()`` as ``models.exudyn_model.Recording``."""
+
+    t: list[float] = field(default_factory=list)
+    q: list[np.ndarray] = field(default_factory=list)
+    qd: list[np.ndarray] = field(default_factory=list)
+    acc: list[np.ndarray] = field(default_factory=list)
+    rec: list[np.ndarray] = field(default_factory=list)
+    grec: list[np.ndarray] = field(default_factory=list)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {
+            "t": np.asarray(self.t),
+            "q": np.asarray(self.q),
+            "qd": np.asarray(self.qd),
+            "acc": np.asarray(self.acc),
+            "rec": np.asarray(self.rec, dtype=np.float32) if self.rec else np.zeros((0, 0, N_REC)),
+            "grec": np.asarray(self.grec),
+        }
+
+
+def model_parameters(p: BearingParams, d: Derived, perturb: dict[str, float] | None = None,
+                     penetration_limit: float = 50e-6) -> np.ndarray:
+    """The numbers of this model as one vector (layout ``Q_*``); ``perturb`` scales laws."""
+    g = p.geometry
+    f = {k: 1.0 for k in PERTURB_KEYS}
+    for k, v in (perturb or {}).items():
+        if k not in f:
+            raise ValueError(f"unknown perturbation {k!r}; known: {PERTURB_KEYS}")
+        f[k] = float(v)
+    v = np.zeros(N_Q)
+    v[Q_Z] = g.n_rollers
+    v[Q_R] = d.roller_radius_m
+    v[Q_L] = g.roller_length
+    v[Q_RM] = 0.5 * d.pitch_diameter_m
+    v[Q_RIN] = 0.5 * d.inner_raceway_diameter_m
+    v[Q_ROUT] = 0.5 * d.outer_raceway_diameter_m
+    v[Q_KR] = d.stiffness_raceway_N_m10_9 * f["raceway_stiffness"]
+    v[Q_CR] = d.damping_raceway * f["raceway_stiffness"]
+    v[Q_KP] = d.stiffness_pocket_N_m10_9 * f["pocket_stiffness"]
+    v[Q_CP] = d.damping_pocket * f["pocket_stiffness"]
+    v[Q_KG] = d.stiffness_guide_N_m10_9
+    v[Q_CG] = d.damping_guide
+    v[Q_TA] = p.raceway.traction_A
+    v[Q_TB] = p.raceway.traction_B
+    v[Q_TC] = p.raceway.traction_C
+    v[Q_TD] = p.raceway.traction_D
+    v[Q_VREG] = p.damping.friction_regularisation_speed
+    v[Q_ETA] = d.viscosity_Pa_s
+    v[Q_SIG] = p.pocket.clearance
+    v[Q_DCL] = p.pocket.film_threshold
+    v[Q_MUN] = p.pocket.boundary_friction * f["pocket_friction"]
+    v[Q_KCOU] = p.pocket.couette_coefficient
+    v[Q_VSHAPE] = 1.0 if p.pocket.shape == "v" else 0.0
+    v[Q_ALPHA] = math.radians(p.pocket.alpha_deg)
+    v[Q_BETA] = math.radians(p.pocket.beta_deg)
+    v[Q_LIMO] = d.arc_limit_outer_rad
+    v[Q_LIMI] = d.arc_limit_inner_rad
+    v[Q_RLAND] = 0.5 * d.guide_land_diameter_m
+    v[Q_CLAND] = p.guide.clearance
+    v[Q_LLAND] = p.guide.land_width
+    v[Q_NLAND] = p.guide.n_lands
+    v[Q_DCG] = p.guide.film_threshold
+    v[Q_MUG] = p.guide.friction * f["guide_friction"]
+    v[Q_INNER] = 1.0 if p.guide.guidance == "inner" else 0.0
+    v[Q_RHO] = d.mixture_density_kg_m3
+    v[Q_CD] = p.lubricant.drag_coefficient * f["drag"]
+    v[Q_G] = p.operating.gravity
+    v[Q_W] = p.operating.radial_load
+    v[Q_MI] = d.inner_ring_mass_kg
+    v[Q_II] = d.inner_ring_inertia_kg_m2
+    v[Q_MR] = d.roller_mass_kg
+    v[Q_IR] = d.roller_inertia_kg_m2
+    v[Q_MC] = d.cage_mass_kg
+    v[Q_IC] = d.cage_inertia_kg_m2
+    v[Q_PEN] = penetration_limit
+    v[Q_SHEAR] = p.guide.shear_film_fraction
+    v[Q_TSCALE] = f["traction"]
+    v[Q_DSCALE] = 1.0
+    return v
+
+
+# ---------------------------------------------------------------------------- kinematics
+@numba.njit(cache=True, inline="always")
+def _wx(w, lx, ly):
+    """w e_z x l (planar angular velocity times a lever)."""
+    return -w * ly, w * lx
+
+
+@numba.njit(cache=True, inline="always")
+def _apply(G, b, fx, fy, lx, ly):
+    """Add force (fx, fy), applied at lever (lx, ly) from body b's centre, to G[b]."""
+    G[b, 0] += fx
+    G[b, 1] += fy
+    G[b, 2] += lx * fy - ly * fx
+
+
+@numba.njit(cache=True, inline="always")
+def _mark(flag, code, body, contact, t):
+    if flag[0] == 0.0:
+        flag[0] = code
+        flag[1] = body
+        flag[2] = contact
+        flag[3] = t
+
+
+@numba.njit(cache=True)
+def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
+    """dy/dt of y = [q (3N), v (3N), E (6)];  G (N x 3) is scratch for forces/moments."""
+    Z = int(par[Q_Z])
+    N = Z + 2
+    nq = 3 * N
+    cage = Z + 1
+    r = par[Q_R]
+    rm = par[Q_RM]
+    Kr = par[Q_KR]
+    Cr = par[Q_CR]
+    Kp = par[Q_KP]
+    dcl = par[Q_DCL]
+    pen = par[Q_PEN]
+    tsc = par[Q_TSCALE]
+    G[:, :] = 0.0
+    pos = y[:nq].reshape((N, 3))
+    vel = y[nq:2 * nq].reshape((N, 3))
+    e_in = 0.0
+    e_out = 0.0
+    e_pk = 0.0
+    e_ch = 0.0
+    v_el = 0.0
+    xi, yi = pos[0, 0], pos[0, 1]
+    ui, vi, wi = vel[0, 0], vel[0, 1], vel[0, 2]
+    xc, yc, psi = pos[cage, 0], pos[cage, 1], pos[cage, 2]
+    uc, vc, wc = vel[cage, 0], vel[cage, 1], vel[cage, 2]
+    # wall normals (t, r) of the V pocket
+    na = math.sin(par[Q_ALPHA])
+    ra = math.cos(par[Q_ALPHA])
+    nb = math.sin(par[Q_BETA])
+    rb = math.cos(par[Q_BETA])
+    v_shape = par[Q_VSHAPE] > 0.5
+    nwall = 4 if v_shape else 2
+    pitch = 2.0 * math.pi / Z
+    for i in range(1, Z + 1):
+        xr, yr = pos[i, 0], pos[i, 1]
+        ur, vr, wr = vel[i, 0], vel[i, 1], vel[i, 2]
+        j = i - 1
+        # ---- inner raceway: circle (ring) outside circle (roller), both convex
+        dx = xr - xi
+        dy_ = yr - yi
+        L = math.hypot(dx, dy_)
+        n0 = dx / L
+        n1 = dy_ / L
+        t0, t1 = -n1, n0
+        dlt = par[Q_RIN] + r - L
+        lrx, lry = -r * n0, -r * n1  # roller lever
+        lix, liy = par[Q_RIN] * n0, par[Q_RIN] * n1  # ring lever
+        a0, a1 = _wx(wr, lrx, lry)
+        b0, b1 = _wx(wi, lix, liy)
+        rvx = ur + a0 - (ui + b0)  # roller point relative to ring point
+        rvy = vr + a1 - (vi + b1)
+        dlt_dot = -(rvx * n0 + rvy * n1)
+        slip = rvx * t0 + rvy * t1
+        fn = _hertz(dlt, dlt_dot, Kr, Cr)
+        mu = tsc * _traction(slip, par[Q_TA], par[Q_TB], par[Q_TC], par[Q_TD], par[Q_VREG])
+        fx = fn * n0 - mu * fn * t0  # on the roller
+        fy = fn * n1 - mu * fn * t1
+        _apply(G, i, fx, fy, lrx, lry)
+        _apply(G, 0, -fx, -fy, lix, liy)
+        fel = _hertz_el(dlt, Kr)
+        p_in = -(fx * rvx + fy * rvy) - fel * dlt_dot
+        e_in += p_in
+        v_el += _hertz_energy(dlt, Kr)
+        if dlt > pen:
+            _mark(flag, 1.0, j, 0.0, t)
+        if do_rec:
+            rec[j, 0] = fn
+            rec[j, 1] = mu * fn
+            rec[j, 2] = slip
+            rec[j, 21] = dlt
+        # ---- outer raceway: fixed concave circle about the origin
+        L = math.hypot(xr, yr)
+        n0 = xr / L
+        n1 = yr / L
+        t0, t1 = -n1, n0
+        dlt = L + r - par[Q_ROUT]
+        lrx, lry = r * n0, r * n1
+        a0, a1 = _wx(wr, lrx, lry)
+        rvx = ur + a0
+        rvy = vr + a1
+        dlt_dot = rvx * n0 + rvy * n1
+        slip = rvx * t0 + rvy * t1
+        fn = _hertz(dlt, dlt_dot, Kr, Cr)
+        mu = tsc * _traction(slip, par[Q_TA], par[Q_TB], par[Q_TC], par[Q_TD], par[Q_VREG])
+        fx = -fn * n0 - mu * fn * t0
+        fy = -fn * n1 - mu * fn * t1
+        _apply(G, i, fx, fy, lrx, lry)
+        fel = _hertz_el(dlt, Kr)
+        e_out += -(fx * rvx + fy * rvy) - fel * dlt_dot
+        v_el += _hertz_energy(dlt, Kr)
+        if dlt > pen:
+            _mark(flag, 1.0, j, 1.0, t)
+        if do_rec:
+            rec[j, 3] = fn
+            rec[j, 4] = mu * fn
+            rec[j, 5] = slip
+            rec[j, 22] = dlt
+        # ---- pocket j: cage body frame rotated by theta = psi + j 2 pi / Z
+        th = psi + j * pitch
+        c = math.cos(th)
+        s = math.sin(th)
+        # roller centre relative to the cage centre, in the rotated frame: (x', y') = R^T d
+        ddx = xr - xc
+        ddy = yr - yc
+        lx_ = c * ddx + s * ddy
+        ly_ = -s * ddx + c * ddy
+        s_r = lx_ - rm
+        s_t = ly_
+        # velocity of the roller centre relative to the rotating pocket frame, rotated
+        wdx, wdy = _wx(wc, ddx, ddy)
+        gvx = ur - uc - wdx
+        gvy = vr - vc - wdy
+        sd_r = c * gvx + s * gvy
+        sd_t = -s * gvx + c * gvy
+        gmin = 1.0
+        p_pk = 0.0
+        for iw in range(nwall):
+            if v_shape:
+                if iw == 0:
+                    m_t, m_r = na, ra
+                elif iw == 1:
+                    m_t, m_r = nb, -rb
+                elif iw == 2:
+                    m_t, m_r = -na, ra
+                else:
+                    m_t, m_r = -nb, -rb
+                gap = _flat_gap(s_t, s_r, m_t, m_r, par[Q_SIG])
+                col = iw
+            else:
+                side = 1.0 - 2.0 * iw
+                gap, m_t, m_r = _arc(s_t, s_r, side, r, par[Q_SIG], par[Q_LIMO], par[Q_LIMI])
+                col = 2 * iw
+            gmin = min(gmin, gap)
+            # pocket-frame tangent k = e_z x m:  (k_t, k_r) = (m_r, -m_t)... in (x', y') = (r, t)
+            # axes m = (m_r, m_t); e_z x m = (-m_t, m_r) in (x', y'), i.e. k_r = -m_t, k_t = m_r
+            gap_rate = -(sd_r * m_r + sd_t * m_t)
+            k_r = -m_t
+            k_t = m_r
+            rel_t = sd_r * k_r + sd_t * k_t
+            u_sl = rel_t + (wr - wc) * r  # roller surface relative to the wall surface
+            u_sum = (wr - wc) * r - rel_t  # both surfaces relative to the contact point
+            f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA], r,
+                                    par[Q_L], par[Q_MUN], par[Q_KCOU], par[Q_VREG])
+            # force on the roller, pocket frame (r, t) -> global
+            fr_ = -f_n * m_r - f_t * k_r
+            ft_ = -f_n * m_t - f_t * k_t
+            fx = c * fr_ - s * ft_
+            fy = s * fr_ + c * ft_
+            nx = c * m_r - s * m_t
+            ny = s * m_r + c * m_t
+            _apply(G, i, fx, fy, r * nx, r * ny)
+            _apply(G, cage, -fx, -fy, ddx + r * nx, ddy + r * ny)
+            # power of the pair = F . (roller point - cage point) in the rotating frame
+            p_pair = -f_n * (-gap_rate) - f_t * u_sl
+            fel = _hertz_el(dcl - gap, Kp)
+            p_w = -p_pair + fel * gap_rate
+            p_pk += p_w
+            v_el += _hertz_energy(dcl - gap, Kp)
+            if dcl - gap > pen:
+                _mark(flag, 1.0, j, 2.0, t)
+            if do_rec:
+                rec[j, 6 + col] = f_n
+                rec[j, 10 + col] = f_t
+                rec[j, 14 + col] = u_sl
+        e_pk += p_pk
+        # ---- churning drag and gravity
+        gx, gy = _drag(ur, vr, par[Q_RHO], par[Q_CD], 2.0 * r, par[Q_L])
+        _apply(G, i, gx, gy - par[Q_MR] * par[Q_G], 0.0, 0.0)
+        pd = -(gx * ur + gy * vr)
+        e_ch += pd
+        if do_rec:
+            rec[j, 18] = math.hypot(gx, gy)
+            rec[j, 19] = pd
+            rec[j, 20] = p_pk
+            rec[j, 23] = gmin
+    # ---- cage guide land: journal J inside bush B
+    if par[Q_INNER] > 0.5:
+        jb, bb = 0, cage
+        xj, yj, uj, vj, wj = xi, yi, ui, vi, wi
+        xb, yb, ub, vb, wb = xc, yc, uc, vc, wc
+    else:
+        jb, bb = cage, -1
+        xj, yj, uj, vj, wj = xc, yc, uc, vc, wc
+        xb, yb, ub, vb, wb = 0.0, 0.0, 0.0, 0.0, 0.0
+    cl = par[Q_CLAND]
+    R = par[Q_RLAND]
+    ex = xj - xb
+    ey = yj - yb
+    eabs = math.sqrt(ex * ex + ey * ey + 1e-30)
+    e0 = ex / eabs
+    e1 = ey / eabs
+    k0, k1 = -e1, e0
+    rdx = uj - ub
+    rdy = vj - vb
+    ed = rdx * e0 + rdy * e1  # d|e|/dt
+    whirl = (rdx * k0 + rdy * k1) / eabs
+    eps = eabs / cl
+    eps_f = min(eps, 1.0 - par[Q_DCG] / cl)
+    fr_film, ft_film = _short(eps_f, ed / cl, 0.5 * (wj + wb) - whirl, par[Q_ETA], R, par[Q_LLAND], cl)
+    fr_film *= par[Q_NLAND]
+    ft_film *= par[Q_NLAND]
+    dg = eabs - cl + par[Q_DCG]
+    fcg = _hertz(dg, ed, par[Q_KG], par[Q_CG])
+    # the contact point on the journal surface, in the eccentricity direction
+    pjx, pjy = R * e0, R * e1
+    pbx, pby = ex + pjx, ey + pjy
+    a0, a1 = _wx(wj, pjx, pjy)
+    b0, b1 = _wx(wb, pbx, pby)
+    slx = uj + a0 - (ub + b0)
+    sly = vj + a1 - (vb + b1)
+    usl = slx * k0 + sly * k1
+    ffr = par[Q_MUG] * (math.hypot(fr_film, ft_film) + fcg) * _sign(usl, par[Q_VREG])
+    tsh = par[Q_SHEAR] * par[Q_NLAND] * _petroff(par[Q_ETA], R, par[Q_LLAND], cl, eps_f, wj - wb)
+    # film + asperity force through both centres; friction at the contact point
+    fx = -(fr_film + fcg) * e0 + ft_film * k0
+    fy = -(fr_film + fcg) * e1 + ft_film * k1
+    p_guide = fx * (uj - ub) + fy * (vj - vb)
+    _apply(G, jb, fx, fy, 0.0, 0.0)
+    G[jb, 2] -= tsh
+    _apply(G, jb, -ffr * k0, -ffr * k1, pjx, pjy)
+    p_guide += -ffr * usl - tsh * (wj - wb)
+    if bb >= 0:
+        _apply(G, bb, -fx, -fy, 0.0, 0.0)
+        G[bb, 2] += tsh
+        _apply(G, bb, ffr * k0, ffr * k1, pbx, pby)
+    e_guide = -p_guide - _hertz_el(dg, par[Q_KG]) * ed
+    v_el += _hertz_energy(dg, par[Q_KG])
+    if dg > pen:
+        _mark(flag, 1.0, Z, 3.0, t)
+    # ---- external loads
+    G[0, 1] -= par[Q_W] + par[Q_MI] * par[Q_G]
+    G[cage, 1] -= par[Q_MC] * par[Q_G]
+    # ---- Newton-Euler: prescribed ring speed, the drive torque is the reaction
+    t_drive = -G[0, 2]
+    G[0, 2] = 0.0
+    for b in range(N):
+        dy[3 * b] = y[nq + 3 * b]
+        dy[3 * b + 1] = y[nq + 3 * b + 1]
+        dy[3 * b + 2] = y[nq + 3 * b + 2]
+        if b == 0:
+            m, inertia = par[Q_MI], par[Q_II]
+        elif b == cage:
+            m, inertia = par[Q_MC], par[Q_IC]
+        else:
+            m, inertia = par[Q_MR], par[Q_IR]
+        dy[nq + 3 * b] = G[b, 0] / m
+        dy[nq + 3 * b + 1] = G[b, 1] / m
+        dy[nq + 3 * b + 2] = G[b, 2] / inertia
+    o = 2 * nq
+    dy[o + E_DRIVE] = t_drive * wi
+    dy[o + E_POCKET] = e_pk
+    dy[o + E_RIN] = e_in
+    dy[o + E_ROUT] = e_out
+    dy[o + E_CHURN] = e_ch
+    dy[o + E_GUIDE] = e_guide
+    if do_rec:
+        grec[0] = t_drive
+        grec[1] = v_el
+        grec[2] = fr_film
+        grec[3] = ft_film
+        grec[4] = fcg
+        grec[5] = ffr
+        grec[6] = tsh
+        grec[7] = usl
+        grec[8] = eps
+        grec[9] = e_guide
+        grec[10] = e_in
+        grec[11] = e_out
+
+
+@numba.njit(cache=True)
+def _rk4_steps(t0, y, h, n, par, flag):
+    """n classical RK4 steps from (t0, y) in place; stops early at a divergence flag or a
+    non-finite state.  Returns the number of steps done."""
+    m = y.shape[0]
+    Z = int(par[Q_Z])
+    G = np.zeros((Z + 2, 3))
+    rec = np.zeros((Z, N_REC))
+    grec = np.zeros(N_GREC)
+    k1 = np.empty(m)
+    k2 = np.empty(m)
+    k3 = np.empty(m)
+    k4 = np.empty(m)
+    ys = np.empty(m)
+    for step in range(n):
+        t = t0 + step * h
+        _rhs(t, y, par, k1, G, rec, grec, flag, False)
+        for a in range(m):
+            ys[a] = y[a] + 0.5 * h * k1[a]
+        _rhs(t + 0.5 * h, ys, par, k2, G, rec, grec, flag, False)
+        for a in range(m):
+            ys[a] = y[a] + 0.5 * h * k2[a]
+        _rhs(t + 0.5 * h, ys, par, k3, G, rec, grec, flag, False)
+        for a in range(m):
+            ys[a] = y[a] + h * k3[a]
+        _rhs(t + h, ys, par, k4, G, rec, grec, flag, False)
+        finite = True
+        for a in range(m):
+            y[a] += h / 6.0 * (k1[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a])
+            if not math.isfinite(y[a]):
+                finite = False
+        if not finite:
+            _mark(flag, 2.0, -1.0, 4.0, t + h)
+        if flag[0] != 0.0:
+            return step + 1
+    return n
+
+
+class OdeBearing:
+    """The bearing as a hand-written ODE, integrated with compiled fixed-step RK4."""
+
+    def __init__(self, params: BearingParams, step: float = 1.0e-6, record_period: float = 2.0e-5,
+                 speed_fraction: float = 1.0, q0: np.ndarray | None = None,
+                 v0: np.ndarray | None = None, perturb: dict[str, float] | None = None,
+                 integrator: str = "rk4", rtol: float = 1e-8, atol: float = 1e-12) -> None:
+        if not (step > 0 and math.isfinite(step)):
+            raise ValueError(f"step must be > 0, got {step!r}")
+        if integrator not in ("rk4", "LSODA", "RK45"):
+            raise ValueError(f"integrator must be 'rk4', 'LSODA' or 'RK45', got {integrator!r}")
+        self.params = params
+        self.derived: Derived = derive(params)
+        self.step = step
+        self.record_every = max(1, int(round(record_period / step)))
+        self.z = params.geometry.n_rollers
+        self.n_nodes = self.z + 2
+        self.integrator = integrator
+        self.rtol, self.atol = rtol, atol
+        self.par = model_parameters(params, self.derived, perturb)
+        if q0 is None or v0 is None:
+            q0, v0, _ = quasi_static_state(params, self.derived, speed_fraction)
+        nq = 3 * self.n_nodes
+        self.q0 = np.asarray(q0, float)[:nq].copy()
+        self.v0 = np.asarray(v0, float)[:nq].copy()
+        self.y = np.concatenate([self.q0, self.v0, np.zeros(N_ACC)])
+        self.t = 0.0
+        self.steps_done = 0
+        self.flag = np.zeros(4)
+        self.recording = Recording()
+        # compile (or load from numba's cache) once
+        _rk4_steps(0.0, self.y.copy(), step, 1, self.par, np.zeros(4))
+
+    # ------------------------------------------------------------------ evaluation
+    def evaluate(self, y: np.ndarray | None = None, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """dy/dt, per-roller and global records for a state y = [q, v, E] (default: current)."""
+        y = self.y if y is None else np.asarray(y, float)
+        dy = np.zeros_like(y)
+        rec = np.zeros((self.z, N_REC))
+        grec = np.zeros(N_GREC)
+        _rhs(t, y, self.par, dy, np.zeros((self.n_nodes, 3)), rec, grec, np.zeros(4), True)
+        return dy, rec, grec
+
+    def _record(self) -> None:
+        nq = 3 * self.n_nodes
+        _, rec, grec = self.evaluate(self.y, self.t)
+        r = self.recording
+        r.t.append(self.t)
+        r.q.append(self.y[:nq].copy())
+        r.qd.append(self.y[nq:2 * nq].copy())
+        r.acc.append(self.y[2 * nq:].copy())
+        r.rec.append(rec.astype(np.float32))
+        r.grec.append(grec)
+
+    def _failure(self) -> str:
+        code, body, contact, t = self.flag
+        if code == 2.0:
+            return f"state is not finite (NaN/inf) at t = {t:.6g} s"
+        body = int(body)
+        who = "cage" if body >= self.z else f"roller {body + 1}"
+        return (f"penetration beyond {self.par[Q_PEN] * 1e6:.0f} um at t = {t:.6g} s: {who}, "
+                f"{CONTACT_NAMES[int(contact)]} contact")
+
+    # ------------------------------------------------------------------ run
+    def run(self, t_end: float, stop: Callable[[OdeBearing], bool] | None = None,
+            check_every: float = 5.0e-3, progress: bool = False) -> float:
+        """Integrate from the current time to t_end (chunks of ``record_every`` compiled RK4
+        steps, a record after each), or until ``stop`` returns True at a check.  Returns the
+        wall time.  Raises OdeDivergenceError (recording kept)."""
+        t_wall0 = time.perf_counter()
+        if not self.recording.t:
+            self._record()
+        n_total = int(round(t_end / self.step))
+        if self.integrator != "rk4":
+            self._run_scipy(n_total)
+            return time.perf_counter() - t_wall0
+        next_check = self.t + check_every
+        last_print = 0.0
+        while self.steps_done < n_total:
+            n = min(self.record_every - self.steps_done % self.record_every, n_total - self.steps_done)
+            done = _rk4_steps(self.t, self.y, self.step, n, self.par, self.flag)
+            self.steps_done += done
+            self.t = self.steps_done * self.step
+            if self.flag[0] != 0.0:
+                raise OdeDivergenceError(self._failure())
+            if self.steps_done % self.record_every == 0:
+                self._record()
+            now = time.perf_counter()
+            if progress and now - last_print > 0.5:
+                last_print = now
+                frac = self.steps_done / n_total
+                el = now - t_wall0
+                sys.stderr.write(f"\r[{'#' * int(30 * frac):<30}] t = {self.t * 1e3:8.2f} ms  wall {el:6.1f} s ")
+                sys.stderr.flush()
+            if stop is not None and self.t >= next_check:
+                next_check = self.t + check_every
+                if stop(self):
+                    break
+        if progress:
+            sys.stderr.write("\n")
+        return time.perf_counter() - t_wall0
+
+    def _run_scipy(self, n_total: int) -> None:
+        from scipy.integrate import solve_ivp
+
+        h = self.step
+        k0 = self.steps_done // self.record_every + 1
+        t_eval = np.arange(k0, n_total // self.record_every + 1) * self.record_every * h
+        G = np.zeros((self.n_nodes, 3))
+        rec = np.zeros((self.z, N_REC))
+        grec = np.zeros(N_GREC)
+        par, flag = self.par, self.flag
+
+        def f(t, y):
+            dy = np.empty_like(y)
+            _rhs(t, y, par, dy, G, rec, grec, flag, False)
+            return dy
+
+        t1 = n_total * h
+        sol = solve_ivp(f, (self.t, t1), self.y, method=self.integrator, t_eval=t_eval,
+                        rtol=self.rtol, atol=self.atol, max_step=10 * h)
+        for tk, yk in zip(sol.t, sol.y.T, strict=True):
+            self.t, self.y = float(tk), yk.copy()
+            self._record()
+        self.steps_done = n_total
+        self.t = t1
+        self.y = sol.y[:, -1].copy()
+        if flag[0] != 0.0:
+            raise OdeDivergenceError(self._failure())
+        if not sol.success:
+            raise OdeDivergenceError(f"solve_ivp failed at t = {sol.t[-1]:.6g} s: {sol.message}")
