@@ -226,17 +226,16 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
     pen = par[Q_PEN]
     tsc = par[Q_TSCALE]
     G[:, :] = 0.0
-    pos = y[:nq].reshape((N, 3))
-    vel = y[nq:2 * nq].reshape((N, 3))
     e_in = 0.0
     e_out = 0.0
     e_pk = 0.0
     e_ch = 0.0
     v_el = 0.0
-    xi, yi = pos[0, 0], pos[0, 1]
-    ui, vi, wi = vel[0, 0], vel[0, 1], vel[0, 2]
-    xc, yc, psi = pos[cage, 0], pos[cage, 1], pos[cage, 2]
-    uc, vc, wc = vel[cage, 0], vel[cage, 1], vel[cage, 2]
+    xi, yi = y[0], y[1]
+    ui, vi, wi = y[nq], y[nq + 1], y[nq + 2]
+    kc = 3 * cage
+    xc, yc, psi = y[kc], y[kc + 1], y[kc + 2]
+    uc, vc, wc = y[nq + kc], y[nq + kc + 1], y[nq + kc + 2]
     # wall normals (t, r) of the V pocket
     na = math.sin(par[Q_ALPHA])
     ra = math.cos(par[Q_ALPHA])
@@ -246,8 +245,8 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
     nwall = 4 if v_shape else 2
     pitch = 2.0 * math.pi / Z
     for i in range(1, Z + 1):
-        xr, yr = pos[i, 0], pos[i, 1]
-        ur, vr, wr = vel[i, 0], vel[i, 1], vel[i, 2]
+        xr, yr = y[3 * i], y[3 * i + 1]
+        ur, vr, wr = y[nq + 3 * i], y[nq + 3 * i + 1], y[nq + 3 * i + 2]
         j = i - 1
         # ---- inner raceway: circle (ring) outside circle (roller), both convex
         dx = xr - xi

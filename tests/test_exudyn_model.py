@@ -118,7 +118,7 @@ def test_low_speed_heavy_load_matches_quasi_static():
     def loads(u, psis):
         out = []
         for psi in psis:
-            def bal(rho):
+            def bal(rho, psi=psi):
                 d_o = max(rho + r - r_out, 0.0)
                 d_i = max(r_in + r - rho - u * math.sin(psi), 0.0)
                 return k * d_o ** (10 / 9) - k * d_i ** (10 / 9) - f_c
