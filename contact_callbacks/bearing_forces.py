@@ -25,6 +25,9 @@ from models.derived import Derived
 from models.parameters import BearingParams
 
 from . import laws, pocket_geometry
+from .jit_cache import invalidate_stale_cache
+
+invalidate_stale_cache(__file__, [laws.__file__, pocket_geometry.__file__])
 
 # the laws are ``register_jitable``: plain numpy functions from Python, compiled inline here
 _hertz = laws.hertz_lee_wang

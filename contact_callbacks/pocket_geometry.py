@@ -57,7 +57,12 @@ def arc_wall(s_t, s_r, side, radius, clearance, lim_out, lim_in):
     n = (E - s) / |E - s|; inside the span this is gap = sigma - |s|, n = s / |s|.
     Returns (gap, n_t, n_r)."""
     big_r = radius + clearance
-    ang = np.arctan2(s_r, side * s_t)
+    # "+ 0.0" turns -0.0 (side = -1, s_t = 0) into +0.0, else arctan2(0, -0) = pi; the angle
+    # is wrapped into [mid - pi, mid + pi) about the span's middle so that clipping picks the
+    # nearer end point also when s points away from the arc (ang near pi)
+    mid = 0.5 * (lim_out - lim_in)
+    ang = np.arctan2(s_r, side * s_t + 0.0)
+    ang = (ang - mid + np.pi) % (2.0 * np.pi) - np.pi + mid
     ang_c = np.minimum(np.maximum(ang, -lim_in), lim_out)
     e_t = side * big_r * np.cos(ang_c)
     e_r = big_r * np.sin(ang_c)

@@ -150,8 +150,9 @@ def derive(p: BearingParams) -> Derived:
     f_cf = m_r * w_c**2 * 0.5 * dm
     q_max = 4.08 * p.operating.radial_load / g.n_rollers  # Stribeck, zero clearance
 
-    # EHL film at the nominal loads: entrainment speed |w_r| r at both raceways (pure rolling)
-    u_e = abs(w_r) * r
+    # EHL film at the nominal loads: entrainment speed |w_r - w_c| r at both raceways (pure
+    # rolling; the contacts travel with the cage, so the roller's speed relative to the cage)
+    u_e = abs(w_r - w_c) * r
     rx_in = r * 0.5 * d_in / (r + 0.5 * d_in)
     rx_out = r * 0.5 * d_out / (0.5 * d_out - r)
     h_in = dowson_higginson_min_film(rx_in, u_e, max(q_max, 1e-3) / g.roller_length, eta,

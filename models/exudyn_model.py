@@ -124,9 +124,9 @@ class ExudynBearing:
         return F, rec, grec
 
     def _record(self, t: float, q: np.ndarray, qd: np.ndarray) -> None:
-        F = np.empty_like(self.F)
-        rec = np.empty_like(self.rec_buf)
-        grec = np.empty_like(self.grec_buf)
+        F = np.zeros_like(self.F)
+        rec = np.zeros_like(self.rec_buf)  # the arc pocket writes walls a and c only
+        grec = np.zeros_like(self.grec_buf)
         flag = np.zeros(4)
         bf.bearing_forces(t, q, qd, self.par, F, rec, grec, flag, True)
         nb = 3 * self.n_nodes

@@ -51,16 +51,19 @@ import math
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numba
 import numpy as np
 
 from contact_callbacks import laws, pocket_geometry
+from contact_callbacks.jit_cache import invalidate_stale_cache
 
 from .derived import Derived, derive
 from .initial_state import quasi_static_state
 from .parameters import BearingParams
+from .recording import Recording
+
+invalidate_stale_cache(__file__, [laws.__file__, pocket_geometry.__file__])
 
 _hertz = laws.hertz_lee_wang
 _hertz_el = laws.hertz_elastic_force
@@ -101,28 +104,6 @@ PERTURB_KEYS = ("traction", "pocket_stiffness", "raceway_stiffness", "guide_fric
 
 class OdeDivergenceError(RuntimeError):
     """The state left the physical range; the message names time, body and contact."""
-
-
-@dataclass
-class Recording:
-    """Same fields and ``arrays()`` as ``models.exudyn_model.Recording``."""
-
-    t: list[float] = field(default_factory=list)
-    q: list[np.ndarray] = field(default_factory=list)
-    qd: list[np.ndarray] = field(default_factory=list)
-    acc: list[np.ndarray] = field(default_factory=list)
-    rec: list[np.ndarray] = field(default_factory=list)
-    grec: list[np.ndarray] = field(default_factory=list)
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {
-            "t": np.asarray(self.t),
-            "q": np.asarray(self.q),
-            "qd": np.asarray(self.qd),
-            "acc": np.asarray(self.acc),
-            "rec": np.asarray(self.rec, dtype=np.float32) if self.rec else np.zeros((0, 0, N_REC)),
-            "grec": np.asarray(self.grec),
-        }
 
 
 def model_parameters(p: BearingParams, d: Derived, perturb: dict[str, float] | None = None,

@@ -181,6 +181,8 @@ class Pocket:
         _positive("pocket.film_threshold", self.film_threshold)
         _non_negative("pocket.boundary_friction", self.boundary_friction)
         _non_negative("pocket.couette_coefficient", self.couette_coefficient)
+        if self.film_threshold >= self.clearance:
+            raise ParameterError("pocket.film_threshold must be smaller than pocket.clearance")
 
 
 @dataclass(frozen=True)

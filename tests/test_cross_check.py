@@ -1,0 +1,197 @@
+"""Cross-check: the Exudyn model against the independent hand-written ODE (models.ode_model).
+
+Case: 8 rollers (they fit on the pitch circle: chord 45.9 mm > 10.3 mm pocket), 900 N, rollers
+and cage started at 0.9 of the epicyclic speeds so that rollers hit the pocket walls, V and
+arc pocket, 2 ms at the step 1e-6 s of both engines.
+
+Tolerances.  Both engines evaluate the same laws with classical RK4 at the same step; only
+the order of floating-point operations differs (measured: speeds ~1e-12, forces <= 4e-10,
+energies ~1e-12 relative).  Speeds must agree to 1e-4 (the brief).  Contact forces are
+K d^(10/9) with K ~ 1e9 N/m^(10/9): a position difference dx changes F by ~(10/9) F dx/d,
+i.e. by 1e-9 relative per femtometre of d ~ 1 um, so round-off of ~1e-13 relative in the
+positions yields ~1e-7 in the forces at worst; 1e-6 keeps an order of magnitude of margin
+and is still 1e4 times below the 1e-2 deviations a 5 % change of a law produces (tested
+below).  Dissipated energies integrate those forces: 1e-8.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from models.exudyn_model import ExudynBearing
+from models.ode_model import ACC_NAMES, OdeBearing, OdeDivergenceError
+from models.parameters import BearingParams
+
+ROOT = Path(__file__).resolve().parents[1]
+_spec = importlib.util.spec_from_file_location("cross_check", ROOT / "scripts" / "cross_check.py")
+cross_check = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(cross_check)
+
+Z = 8
+HORIZON = 2e-3
+STEP = 1e-6
+FRACTION = 0.9
+SPEED_TOL = 1e-4
+FORCE_TOL = 1e-6
+ENERGY_TOL = 1e-8
+
+
+def _params(shape: str) -> BearingParams:
+    return BearingParams().replace(geometry__n_rollers=Z, operating__radial_load=900.0, pocket__shape=shape)
+
+
+@pytest.fixture(scope="module", params=["v", "arc"])
+def case(request):
+    p = _params(request.param)
+    ode = OdeBearing(p, step=STEP, speed_fraction=FRACTION)
+    exu = ExudynBearing(p, step=STEP, q0=ode.q0, v0=ode.v0, sensors=False)
+    ode.run(HORIZON)
+    exu.run(HORIZON)
+    return request.param, p, ode.recording.arrays(), exu.recording.arrays()
+
+
+def test_contacts_are_active(case):
+    shape, p, a, b = case
+    cols = cross_check.wall_columns(shape)
+    assert len(a["t"]) == len(b["t"]) == int(round(HORIZON / 2e-5)) + 1
+    assert np.max(a["rec"][:, :, 0]) > 0.0 and np.max(b["rec"][:, :, 0]) > 0.0  # inner raceway
+    assert np.max(a["rec"][:, :, cols]) > 0.0 and np.max(b["rec"][:, :, cols]) > 0.0  # pocket walls
+    # asperity contact at a pocket wall (gap below the film threshold), not only the film
+    assert np.min(a["rec"][:, :, 23]) < p.pocket.film_threshold
+
+
+def test_speeds_agree(case):
+    shape, _, a, b = case
+    r = cross_check.compare(a, b, Z, shape)["trajectory_max_rel_diff"]
+    assert r["cage_speed"] < SPEED_TOL
+    assert r["roller_speeds"] < SPEED_TOL
+    ic = 3 * (Z + 1) + 2
+    assert np.max(np.abs(a["qd"][:, ic] - b["qd"][:, ic])) < SPEED_TOL * np.max(np.abs(b["qd"][:, ic]))
+    assert np.max(np.abs(a["q"] - b["q"])) < 1e-9  # m / rad, whole state
+
+
+def test_forces_agree(case):
+    shape, _, a, b = case
+    r = cross_check.compare(a, b, Z, shape)["trajectory_max_rel_diff"]
+    for key in ("raceway_inner_force", "raceway_outer_force", "pocket_force"):
+        assert r[key] < FORCE_TOL, (key, r[key])
+    # the global records (guide land film, drive torque, ...) too
+    scale = np.maximum(np.max(np.abs(b["grec"]), axis=0), 1e-12)
+    assert np.all(np.max(np.abs(a["grec"] - b["grec"]), axis=0) / scale < FORCE_TOL)
+
+
+def test_dissipated_energy_agrees_per_component(case):
+    shape, _, a, b = case
+    ea, eb = a["acc"][-1], b["acc"][-1]
+    for k, name in enumerate(ACC_NAMES):
+        assert eb[k] > 0.0, name
+        assert abs(ea[k] - eb[k]) < ENERGY_TOL * abs(eb[k]), (name, ea[k], eb[k])
+    stable = cross_check.compare(a, b, Z, shape)["stable_mean_rel_diff"]
+    assert cross_check.passed(cross_check.compare(a, b, Z, shape))
+    assert max(stable.values()) < ENERGY_TOL
+
+
+def test_energy_balance_closes(case):
+    """Drive work = dissipation + kinetic + elastic + potential (gravity, radial load) energy
+    changes: checks the dissipation definitions, which the cross-check alone cannot."""
+    _, p, a, _ = case
+    d = OdeBearing(p, speed_fraction=FRACTION).derived
+    m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * Z + [d.cage_mass_kg])
+    inertia = np.array([d.inner_ring_inertia_kg_m2] + [d.roller_inertia_kg_m2] * Z + [d.cage_inertia_kg_m2])
+    n = len(a["t"])
+    q = a["q"].reshape(n, Z + 2, 3)
+    v = a["qd"].reshape(n, Z + 2, 3)
+    ke = 0.5 * (m * (v[:, :, 0] ** 2 + v[:, :, 1] ** 2)).sum(1) + 0.5 * (inertia * v[:, :, 2] ** 2).sum(1)
+    pe = p.operating.gravity * (m * q[:, :, 1]).sum(1) + p.operating.radial_load * q[:, 0, 1]
+    stored = ke + pe + a["grec"][:, 1]
+    balance = a["acc"][:, 0] - a["acc"][:, 1:].sum(1) - (stored - stored[0])
+    assert np.max(np.abs(balance)) < 1e-5 * a["acc"][-1, 0]
+
+
+def test_arc_pocket_unused_walls_are_zero_in_the_ode(case):
+    shape, _, a, _ = case
+    assert cross_check.undefined_wall_values(a["rec"], shape) == 0.0
+
+
+@pytest.mark.parametrize("perturb, key", [({"traction": 1.05}, "raceway_inner_force"),
+                                          ({"pocket_stiffness": 1.1}, "pocket_force")])
+def test_a_perturbed_law_is_detected(case, perturb, key):
+    shape, p, _, b = case
+    ode = OdeBearing(p, step=STEP, speed_fraction=FRACTION, perturb=perturb)
+    ode.run(HORIZON)
+    r = cross_check.compare(ode.recording.arrays(), b, Z, shape)
+    assert not cross_check.passed(r)
+    assert r["trajectory_max_rel_diff"][key] > 100 * FORCE_TOL
+    assert r["trajectory_max_rel_diff"]["roller_speeds"] > SPEED_TOL
+
+
+def test_divergence_names_time_body_and_contact():
+    p = _params("v")
+    ode = OdeBearing(p, speed_fraction=FRACTION)
+    q0 = ode.q0.copy()
+    q0[3] += 60e-6  # roller 1 (at psi = 0) pushed 60 um into the outer raceway
+    bad = OdeBearing(p, q0=q0, v0=ode.v0)
+    with pytest.raises(OdeDivergenceError, match=r"t = .* roller 1, outer raceway"):
+        bad.run(1e-4)
+    v0 = ode.v0.copy()
+    v0[-1] = np.nan
+    with pytest.raises(RuntimeError, match="not finite"):
+        OdeBearing(p, q0=ode.q0, v0=v0).run(1e-4)
+
+
+def test_scipy_option_matches_rk4_on_a_short_horizon():
+    p = _params("v")
+    rk4 = OdeBearing(p, speed_fraction=FRACTION)
+    rk4.run(6e-5)
+    ivp = OdeBearing(p, speed_fraction=FRACTION, integrator="RK45")
+    ivp.run(6e-5)
+    a, b = ivp.recording.arrays(), rk4.recording.arrays()
+    assert np.allclose(a["t"], b["t"])
+    assert np.max(np.abs(a["qd"] - b["qd"])) < 1e-6 * np.max(np.abs(b["qd"]))
+
+
+def test_ode_model_imports_no_exudyn():
+    code = ("import sys, models.ode_model; "
+            "assert 'exudyn' not in sys.modules, 'exudyn'; "
+            "assert 'contact_callbacks.bearing_forces' not in sys.modules, 'kernel'")
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+
+def test_script_bad_options_exit_2_and_write_nothing(tmp_path):
+    for bad in (["--rollers", "60"], ["--step", "-1"], ["--pocket", "round"], ["--horizon", "nan"]):
+        out = tmp_path / "x"
+        res = subprocess.run([sys.executable, str(ROOT / "scripts" / "cross_check.py"), "--out", str(out), *bad],
+                             capture_output=True, text=True, cwd=ROOT)
+        assert res.returncode == 2, (bad, res.stderr)
+        assert res.stderr.strip()
+        assert not out.exists()
+
+
+def test_script_writes_json_and_figure(tmp_path):
+    res = subprocess.run([sys.executable, str(ROOT / "scripts" / "cross_check.py"), "--out", str(tmp_path),
+                          "--rollers", "8", "--load", "900", "--pocket", "arc", "--horizon", "4e-4",
+                          "--speed-fraction", "0.9"], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 0, res.stderr
+    report = json.loads((tmp_path / "cross_check.json").read_text())
+    assert set(report["trajectory_max_rel_diff"]) == {"cage_speed", "roller_speeds", "raceway_inner_force",
+                                                      "raceway_outer_force", "pocket_force"}
+    assert {"cage_speed", "power_pocket", "power_cage_guide"} <= set(report["stable_mean_rel_diff"])
+    assert report["passed"] is True
+    assert "thresholds" in report
+    assert (tmp_path / "cross_check.png").stat().st_size > 10_000
+
+
+def test_record_layouts_match_the_kernel():
+    from contact_callbacks import bearing_forces as bf
+    from models import ode_model
+
+    assert tuple(ode_model.REC_NAMES) == tuple(bf.REC_NAMES)
+    assert tuple(ode_model.GREC_NAMES) == tuple(bf.GREC_NAMES)
+    assert tuple(ode_model.ACC_NAMES) == tuple(bf.ACC_NAMES)
