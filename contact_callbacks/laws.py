@@ -106,7 +106,8 @@ def short_bearing_forces(eps, eps_dot, omega_eff, viscosity, radius, land_width,
     one = 1.0 - eps * eps
     f_r = k * (2.0 * eps * eps * np.abs(omega_eff) / one**2
                + np.pi * (1.0 + 2.0 * eps * eps) * eps_dot / (2.0 * one**2.5))
-    f_t = k * (np.pi * eps * omega_eff / (2.0 * one**1.5) + 2.0 * eps * eps_dot / one**2)
+    # for W < 0 the film lies on the other half (pi < th < 2 pi): the squeeze part of F_t flips too
+    f_t = k * (np.pi * eps * omega_eff / (2.0 * one**1.5) + 2.0 * eps * eps_dot * np.sign(omega_eff) / one**2)
     return f_r, f_t
 
 
