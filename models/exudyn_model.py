@@ -1,4 +1,4 @@
-"""The bearing as an Exudyn multibody system (docs/model.md §7).
+"""The bearing as an Exudyn multibody system (docs/model.md §9).
 
 Bodies: inner ring, Z rollers and the cage are ``NodeRigidBody2D`` + ``ObjectRigidBody2D``
 (the planar constraint of the user's "rigid bodies with planar joints" is built into the
