@@ -101,13 +101,12 @@ def main(argv: list[str] | None = None) -> int:
         model = getattr(err, "model", None)
         print(f"run_case.py: the simulation diverged: {err}", file=sys.stderr)
         if model is not None and len(model.recording.t) > 4:
-            from models.case import write_outputs as wo
             from models.results import detect_stable_window, summarise
             arr = model.recording.arrays()
             win = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1])
             summary = summarise(arr, params, model.derived, win, getattr(model, "steps_done", 0), a.step, 0.0)
             summary["diverged"] = str(err)
-            wo(a.out, summary, arr, params, plots=False)
+            write_outputs(a.out, summary, arr, params, plots=False)
             print(f"what was computed up to the failure is in {a.out}", file=sys.stderr)
         return 1
     write_outputs(a.out, summary, arr, params, plots=not a.no_plots)
