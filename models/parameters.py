@@ -132,12 +132,14 @@ class Lubricant:
     reference_temperature_C: float = 40.0
     temperature_C: float = 40.0
     # Oil volume fraction of the oil-air mist in the cavity (used for churning drag).
-    # Harris & Kotzalas, Advanced Concepts of Bearing Technology (2007), ch. 5, give
-    # fractions of order 1e-3 .. 1e-1 for jet-lubricated bearings; 1 % is assumed.
+    # Parker's empirical cavity-oil fraction X = 1.2e5 W^0.37 / (n d_m^1.7) (W oil flow in
+    # cm^3/min, n in r/min, d_m in mm; Parker, NASA TP-2275, 1984, as quoted by Harris &
+    # Kotzalas 2007) gives ~1 % for ~200 cm^3/min of jet oil at 24000 r/min, d_m = 120 mm.
+    # 1 % is assumed; the oil flow is not given by the paper.
     oil_volume_fraction: float = 0.01
     air_density: float = 1.2  # kg/m^3, air at 20 degC, 1 atm
     # Drag coefficient of a roller (cylinder in cross flow, subcritical Reynolds
-    # number): C_D ~ 1.0 (Schlichting & Gersten, Boundary-Layer Theory, Fig. 1.17).
+    # number): C_D ~ 1.0 (Schlichting & Gersten, Boundary-Layer Theory).
     drag_coefficient: float = 1.0
 
     def __post_init__(self) -> None:
@@ -159,9 +161,9 @@ class Pocket:
     alpha_deg: float = 40.0  # optimised pocket of the paper (section 3.4)
     beta_deg: float = 50.0
     # Pocket clearance sigma: gap to every wall with the roller centred.  Not given by
-    # the paper; 0.15 mm (0.3 mm circumferential play for a 10 mm roller) is within the
-    # 0.1-0.5 mm range of pocket clearances studied by Ghaisas, Wassgren & Sadeghi,
-    # J. Tribol. 126 (2004) 681 (the paper's ref. [9]).
+    # the paper; 0.15 mm (0.3 mm circumferential play for a 10 mm roller) is assumed, of
+    # the order of the pocket clearances varied by Ghaisas, Wassgren & Sadeghi (2004), the
+    # paper's ref. [9] (their exact values not checked here).
     clearance: float = 0.15 * MM
     # Film threshold Delta_cl: below this gap asperities carry load (eq. 2).  Taken as
     # 3 x the composite roughness (lambda = 3 rule, Harris & Kotzalas 2007) of a ground
@@ -195,8 +197,8 @@ class Guide:
     # `clearance`.
     land_diameter: float | None = None
     # Radial guide clearance sigma_b.  Not given; 0.25 mm radial (0.5 mm diametral, 0.4 %
-    # of the land diameter) is typical of land-riding cages of this size (Harris &
-    # Kotzalas 2007, Essential Concepts, ch. 7; Ghaisas et al. 2004).
+    # of the land diameter) is assumed, an order typical of land-riding cages (not checked
+    # against a catalogue).
     clearance: float = 0.25 * MM
     land_width: float = 4.0 * MM  # B of eq. (8), per land; assumed (cage rail width)
     n_lands: int = 2  # one land on each side of the rollers
@@ -232,8 +234,8 @@ class Raceway:
     # roller bearings 100 < d <= 120 mm: 50-85 um; the lower bound is taken.
     radial_clearance: float = 50.0e-6
     # Traction coefficient mu(u) = (A + B u) exp(-C u) + D of the slip speed u (m/s),
-    # the four-parameter form used for EHL traction in roller bearing dynamics (e.g.
-    # Wang et al., Tribol. Int. 2015; Han & Chu 2013), standing in for Sekiya's model
+    # a four-parameter exponential form common in roller bearing dynamics codes; its
+    # coefficients are chosen here, not fitted to 4109 oil.  It stands in for Sekiya's model
     # (ref. [17]).  A = -D gives mu(0) = 0; B, C chosen for a peak of 0.050 at 0.69 m/s
     # and 0.03 at high slip, typical of synthetic aviation oils (Johnson & Tevaarwerk,
     # Proc. R. Soc. A 356 (1977) 215).

@@ -65,19 +65,19 @@ PARAMETERS: dict[str, tuple[str, tuple[str, float] | None, str]] = {
                                           "Table 3's viscosity holds (assumed)"),
     "lubricant.temperature_C": ("degC", None, "not in the paper; operating oil temperature, equal to "
                                 "the reference by default so eta = 0.033 Pa s as in the paper"),
-    "lubricant.oil_volume_fraction": ("-", None, "oil fraction of the oil-air mist (churning); "
-                                      "Harris & Kotzalas, Advanced Concepts of Bearing Technology (2007), "
-                                      "ch. 5: 1e-3 .. 1e-1 for jet lubrication; 1 % assumed"),
+    "lubricant.oil_volume_fraction": ("-", None, "oil fraction of the oil-air mist (churning); Parker's "
+                                      "formula (NASA TP-2275, 1984, in Harris & Kotzalas 2007) gives ~1 % "
+                                      "for ~200 cm^3/min of jet oil; 1 % assumed"),
     "lubricant.air_density": ("kg/m^3", None, "air at 20 degC, 1 atm"),
     "lubricant.drag_coefficient": ("-", None, "cylinder in cross flow, subcritical Re: C_D ~ 1 "
-                                   "(Schlichting & Gersten, Boundary-Layer Theory, Fig. 1.17)"),
+                                   "(Schlichting & Gersten, Boundary-Layer Theory)"),
     # pocket
     "pocket.shape": ("-", None, "'v' (V pocket, Fig. 1) or 'arc' (the paper's ordinary pocket)"),
     "pocket.alpha_deg": ("deg", None, "inclination of walls a, c; optimised pocket of the paper (§3.4)"),
     "pocket.beta_deg": ("deg", None, "inclination of walls b, d; optimised pocket of the paper (§3.4)"),
     "pocket.clearance": ("m", MM, "sigma, gap to every wall with the roller centred; not given; 0.15 mm "
-                         "within the 0.1-0.5 mm studied by Ghaisas, Wassgren & Sadeghi, J. Tribol. 126 "
-                         "(2004) 681 (paper's ref. [9])"),
+                         "assumed, of the order varied by Ghaisas, Wassgren & Sadeghi (2004), the paper's "
+                         "ref. [9] (values not checked)"),
     "pocket.film_threshold": ("m", UM, "Delta_cl of eq. (2): 3 x composite roughness (lambda = 3, Harris "
                               "& Kotzalas 2007) of a ground roller (Rq 0.1 um) on machined brass (Rq 0.8 um)"),
     "pocket.boundary_friction": ("-", None, "mu_n of eq. (3), given by the paper"),
@@ -87,9 +87,8 @@ PARAMETERS: dict[str, tuple[str, tuple[str, float] | None, str]] = {
     "guide.guidance": ("-", None, "'inner' (land on the inner ring, as eq. (17) implies) or 'outer'"),
     "guide.land_diameter": ("m", MM, "D_b; None = cage bore - 2 x clearance (inner) or cage OD + "
                             "2 x clearance (outer)"),
-    "guide.clearance": ("m", MM, "sigma_b, radial; not given; 0.25 mm radial (0.4 % of D_b) typical of "
-                        "land-riding cages (Harris & Kotzalas 2007, Essential Concepts, ch. 7; Ghaisas "
-                        "et al. 2004)"),
+    "guide.clearance": ("m", MM, "sigma_b, radial; not given; 0.25 mm radial (0.4 % of D_b) "
+                        "assumed, typical order for land-riding cages (not checked against a catalogue)"),
     "guide.land_width": ("m", MM, "B of eq. (8), per land; assumed (cage rail width)"),
     "guide.n_lands": ("-", None, "one land on each side of the rollers"),
     "guide.film_threshold": ("m", UM, "Delta_cg of eq. (9), as Delta_cl"),
@@ -100,8 +99,8 @@ PARAMETERS: dict[str, tuple[str, tuple[str, float] | None, str]] = {
     # raceway
     "raceway.radial_clearance": ("m", UM, "radial internal clearance (diametral play d_o - d_i - 2D); "
                                  "ISO 5753-1:2009 group N, CRB 100 < d <= 120 mm: 50-85 um, lower bound"),
-    "raceway.traction_A": ("-", None, "mu(u) = (A + B u) exp(-C u) + D (Wang et al., Tribol. Int. 2015; "
-                           "Han & Chu 2013), standing in for Sekiya (ref. [17]); A = -D gives mu(0) = 0"),
+    "raceway.traction_A": ("-", None, "mu(u) = (A + B u) exp(-C u) + D (common form, coefficients "
+                           "chosen here, not fitted), standing in for Sekiya (ref. [17]); A = -D gives mu(0) = 0"),
     "raceway.traction_B": ("s/m", None, "peak mu = 0.050 at u = 0.69 m/s (Johnson & Tevaarwerk, Proc. R. "
                            "Soc. A 356 (1977) 215: typical of synthetic aviation oils)"),
     "raceway.traction_C": ("s/m", None, "as traction_B"),
