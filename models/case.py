@@ -16,30 +16,47 @@ import numpy as np
 from contact_callbacks import bearing_forces as bf
 
 from .parameters import BearingParams
-from .results import detect_stable_window, paper_power_series, summarise
+from .results import MIN_WINDOW, detect_stable_window, paper_power_series, summarise
 
 ENGINES = ("exudyn", "ode")
+STARTS = ("balanced", "epicyclic")
+DEFAULT_STEP = 2.0e-6  # s; step-size study in docs/model.md §10.3
+DEFAULT_RECORD_PERIOD = 1.0e-4  # s; means come from the energy accumulators, not from the samples
+CHECK_EVERY = 5.0e-3  # s of simulated time between convergence checks
 
 
 def make_model(params: BearingParams, engine: str, step: float, record_period: float,
-               speed_fraction: float = 1.0) -> Any:
+               speed_fraction: float = 1.0, q0: np.ndarray | None = None, v0: np.ndarray | None = None) -> Any:
     if engine == "exudyn":
         from .exudyn_model import ExudynBearing
-        return ExudynBearing(params, step=step, record_period=record_period, speed_fraction=speed_fraction)
+        return ExudynBearing(params, step=step, record_period=record_period, speed_fraction=speed_fraction,
+                             q0=q0, v0=v0)
     if engine == "ode":
         from .ode_model import OdeBearing
-        return OdeBearing(params, step=step, record_period=record_period, speed_fraction=speed_fraction)
+        return OdeBearing(params, step=step, record_period=record_period, speed_fraction=speed_fraction,
+                          q0=q0, v0=v0)
     raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
 
 
-def run_case(params: BearingParams, engine: str = "exudyn", step: float = 1.0e-6, t_end: float | None = None,
-             t_max: float = 1.0, record_period: float = 2.0e-5, speed_fraction: float = 1.0,
-             tol: float = 0.01, progress: bool = False) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
+def run_case(params: BearingParams, engine: str = "exudyn", step: float = DEFAULT_STEP, t_end: float | None = None,
+             t_max: float = 1.0, record_period: float = DEFAULT_RECORD_PERIOD, speed_fraction: float = 1.0,
+             tol: float = 0.01, progress: bool = False, start: str = "balanced",
+             min_window: float = MIN_WINDOW) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
     """Run until t_end, or (t_end None) until the stable-stage mean has converged (tol) or t_max.
 
-    Returns (summary, recorded arrays, model).  A DivergenceError propagates with the
-    model's recording intact (``err.model``)."""
-    model = make_model(params, engine, step, record_period, speed_fraction)
+    start: "balanced" (torque-balanced state of models.steady_start, the default) or
+    "epicyclic" (quasi-static positions, rollers and cage at ``speed_fraction`` of the
+    epicyclic speeds).  Returns (summary, recorded arrays, model).  A DivergenceError
+    propagates with the model's recording intact (``err.model``)."""
+    if start not in STARTS:
+        raise ValueError(f"start must be one of {STARTS}, got {start!r}")
+    balance = None
+    q0 = v0 = None
+    if start == "balanced":
+        from .steady_start import balanced_start
+        balance = balanced_start(params, progress=progress)
+        q0, v0 = balance.q0, balance.v0
+    model = make_model(params, engine, step, record_period, speed_fraction, q0, v0)
 
     def converged(m: Any) -> bool:
         r = m.recording
@@ -48,20 +65,25 @@ def run_case(params: BearingParams, engine: str = "exudyn", step: float = 1.0e-6
         t = np.asarray(r.t)
         acc = np.asarray(r.acc)
         theta = np.asarray([q[-1] for q in r.q])
-        return detect_stable_window(t, acc, theta, tol=tol).converged
+        return detect_stable_window(t, acc, theta, tol=tol, min_window=min_window).converged
 
     try:
         if t_end is None:
-            wall = model.run(t_max, stop=converged, check_every=max(2e-3, 0.02 * t_max), progress=progress)
+            wall = model.run(t_max, stop=converged, check_every=CHECK_EVERY, progress=progress)
         else:
             wall = model.run(t_end, progress=progress)
     except RuntimeError as err:
         err.model = model  # type: ignore[attr-defined]
         raise
     arr = model.recording.arrays()
-    window = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1], tol=tol)
+    window = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1], tol=tol, min_window=min_window)
     summary = summarise(arr, params, model.derived, window, model.steps_done, step, wall)
     summary["engine"] = engine
+    summary["start"] = {"kind": start, "speed_fraction": speed_fraction if start == "epicyclic" else None}
+    if balance is not None:
+        summary["start"].update({"balanced_cage_speed_rad_s": balance.cage_speed_rad_s,
+                                 "iterations": balance.iterations, "simulated_s": balance.simulated_s,
+                                 "wall_s": balance.wall_s})
     return summary, arr, model
 
 

@@ -58,7 +58,9 @@ class ExudynBearing:
         self.q0 = np.asarray(q0, float)
         self.v0 = np.asarray(v0, float)
         self.recording = Recording()
+        self.steps_done = 0
         self.sensor_numbers: dict[str, int] = {}
+        self._sensor_chunks: dict[str, list[np.ndarray]] = {}
         self._build(sensors)
 
     # ------------------------------------------------------------------ build
@@ -89,8 +91,32 @@ class ExudynBearing:
                                  numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
         kernel = bf.bearing_forces
         par, F, rec, grec, flag = self.par, self.F, self.rec_buf, self.grec_buf, self.flag
+        nb = 3 * self.n_nodes
+        recording = self.recording
+        # RK44 calls the user function exactly 4 times per step (t, t+h/2, t+h/2, t+h), the
+        # first with the accepted state of the step start: that call also records, so the
+        # recording costs no extra crossing into Python.
+        calls = self._calls = {"n": 0, "step0": 0, "last": -1}
+        record_every = self.record_every
 
         def force_callback(mbs_, t, item_number, q, q_t):  # noqa: ARG001 - Exudyn's signature
+            c = calls["n"]
+            calls["n"] = c + 1
+            if c & 3 == 0:
+                n = calls["step0"] + (c >> 2)
+                if n % record_every == 0 and n > calls["last"]:
+                    calls["last"] = n
+                    qa = np.array(q)
+                    qda = np.array(q_t)
+                    rec[:] = 0.0  # the arc pocket writes walls a and c only
+                    kernel(t, qa, qda, par, F, rec, grec, flag, True)
+                    recording.t.append(t)
+                    recording.q.append(qa[:nb])
+                    recording.qd.append(qda[:nb])
+                    recording.acc.append(qda[nb:])
+                    recording.rec.append(rec.astype(np.float32))
+                    recording.grec.append(grec.copy())
+                    return F
             kernel(t, np.asarray(q), np.asarray(q_t), par, F, rec, grec, flag, False)
             return F
 
@@ -112,6 +138,7 @@ class ExudynBearing:
         kernel(0.0, np.concatenate([self.q0, np.zeros(bf.N_ACC)]),
                np.concatenate([self.v0, np.zeros(bf.N_ACC)]), par, F, rec, grec, flag, True)
         self.flag[:] = 0.0
+        self.recording.t.clear()
 
     # ------------------------------------------------------------------ run
     def evaluate(self, q: np.ndarray, qd: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -125,7 +152,7 @@ class ExudynBearing:
 
     def _record(self, t: float, q: np.ndarray, qd: np.ndarray) -> None:
         F = np.zeros_like(self.F)
-        rec = np.zeros_like(self.rec_buf)  # the arc pocket writes walls a and c only
+        rec = np.zeros_like(self.rec_buf)
         grec = np.zeros_like(self.grec_buf)
         flag = np.zeros(4)
         bf.bearing_forces(t, q, qd, self.par, F, rec, grec, flag, True)
@@ -138,77 +165,99 @@ class ExudynBearing:
         r.rec.append(rec.astype(np.float32))
         r.grec.append(grec.copy())
 
+    def _failure(self) -> str | None:
+        if self.flag[0] != 0.0:
+            body = int(self.flag[1])
+            contact = bf.FLAG_CONTACT_NAMES[int(self.flag[2])]
+            who = "cage" if body >= self.z else f"roller {body + 1}"
+            return (f"penetration beyond {self.par[bf.P['pen_limit']] * 1e6:.0f} um at "
+                    f"t = {self.flag[3]:.6g} s: {who}, {contact} contact")
+        return None
+
+    def _truncate_after_failure(self) -> None:
+        """Drop records taken after the first non-finite state or the first over-limit contact."""
+        r = self.recording
+        t_fail = self.flag[3] if self.flag[0] != 0.0 else math.inf
+        keep = 0
+        for i, (t, q, qd) in enumerate(zip(r.t, r.q, r.qd, strict=True)):
+            if t > t_fail or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+                break
+            keep = i + 1
+        for name in ("t", "q", "qd", "acc", "rec", "grec"):
+            del getattr(r, name)[keep:]
+
     def run(self, t_end: float, stop: Callable[[ExudynBearing], bool] | None = None,
-            check_every: float = 5.0e-3, progress: bool = False, t_max: float | None = None) -> float:
-        """Integrate with RK4 at the fixed step until t_end (or until ``stop`` returns True
-        at a check).  Returns the wall time.  Raises DivergenceError (recording kept)."""
+            check_every: float = 5.0e-3, progress: bool = False) -> float:
+        """Integrate with RK4 at the fixed step from the current time to t_end (or until
+        ``stop`` returns True at a check).  Returns the wall time.  Raises DivergenceError
+        (recording kept up to the failure).
+
+        Exudyn integrates chunks of ``check_every`` simulated seconds; between chunks the
+        state is handed on as the next chunk's initial state, and divergence, progress and
+        ``stop`` are checked, so no Python runs per step besides the force callback."""
         mbs = self.mbs
+        sysdata = mbs.systemData
         s = exu.SimulationSettings()
-        n_steps = int(round(t_end / self.step))
-        s.timeIntegration.numberOfSteps = n_steps
-        s.timeIntegration.endTime = n_steps * self.step
+        h = self.step
+        n_total = int(round(t_end / h))
+        chunk = max(1, int(round(check_every / h)))
         s.timeIntegration.verboseMode = 0
         s.timeIntegration.explicit.computeEndOfStepAccelerations = False
         s.solution.file.write = False
-        s.solution.sensors.writePeriod = self.record_every * self.step
+        s.solution.sensors.writePeriod = self.record_every * h
         s.show.statistics = False
         s.show.computationTime = False
-        state = {"step": 0, "next_check": check_every, "failure": None, "last_print": 0.0}
-        sysdata = mbs.systemData
-        cfg = exu.ConfigurationType.Current
-        record_every = self.record_every
         t_wall0 = time.perf_counter()
-        t_final = s.timeIntegration.endTime
-        start_time = 0.0
-
-        def post_step(mbs_, t):
-            if t <= start_time:  # Exudyn calls it once before the first step
-                return True
-            state["step"] += 1
-            if state["step"] % record_every:
-                return True
-            q = np.asarray(sysdata.GetODE2Coordinates(configuration=cfg))
-            qd = np.asarray(sysdata.GetODE2Coordinates_t(configuration=cfg))
+        last_print = 0.0
+        failure = None
+        while self.steps_done < n_total:
+            n = min(chunk, n_total - self.steps_done)
+            t0 = self.steps_done * h
+            if self.steps_done > 0:  # continue from the current state
+                state = sysdata.GetSystemState(configuration=exu.ConfigurationType.Current)
+                sysdata.SetSystemState(systemStateList=state, configuration=exu.ConfigurationType.Initial)
+            s.timeIntegration.startTime = t0
+            s.timeIntegration.endTime = t0 + n * h
+            s.timeIntegration.numberOfSteps = n
+            self._calls["n"] = 0
+            self._calls["step0"] = self.steps_done
+            mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.RK44)
+            self.steps_done += n
+            for name, number in self.sensor_numbers.items():
+                data = np.asarray(mbs.GetSensorStoredData(number))
+                chunks = self._sensor_chunks.setdefault(name, [])
+                chunks.append(data if not chunks else data[1:])
+            t = self.steps_done * h
+            q = np.asarray(sysdata.GetODE2Coordinates(configuration=exu.ConfigurationType.Current))
+            qd = np.asarray(sysdata.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Current))
             if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
-                state["failure"] = f"state is not finite (NaN/inf) at t = {t:.6g} s"
-                return False
-            if self.flag[0] != 0.0:
-                body = int(self.flag[1])
-                contact = bf.FLAG_CONTACT_NAMES[int(self.flag[2])]
-                who = "cage" if body >= self.z else f"roller {body + 1}"
-                state["failure"] = (f"penetration beyond {self.par[bf.P['pen_limit']] * 1e6:.0f} um at "
-                                    f"t = {self.flag[3]:.6g} s: {who}, {contact} contact")
-                return False
-            self._record(t, q, qd)
+                failure = f"state is not finite (NaN/inf) by t = {t:.6g} s"
+            failure = self._failure() or failure
+            if failure:
+                self._truncate_after_failure()
+                break
+            if self.steps_done % self.record_every == 0 and self._calls["last"] < self.steps_done:
+                self._calls["last"] = self.steps_done
+                self._record(t, q, qd)
             now = time.perf_counter()
-            if progress and now - state["last_print"] > 0.5:
-                state["last_print"] = now
+            if progress and now - last_print > 0.5:
+                last_print = now
                 el = now - t_wall0
-                frac = t / t_final
+                frac = self.steps_done / n_total
                 eta = el * (1.0 - frac) / max(frac, 1e-9)
-                bar = "#" * int(30 * frac)
-                sys.stderr.write(f"\r[{bar:<30}] t = {t * 1e3:8.2f} ms of {t_final * 1e3:.1f} ms"
+                sys.stderr.write(f"\r[{'#' * int(30 * frac):<30}] t = {t * 1e3:8.2f} ms of {n_total * h * 1e3:.1f} ms"
                                  f"  wall {el:6.1f} s  left <= {eta:6.1f} s ")
                 sys.stderr.flush()
-            if stop is not None and t >= state["next_check"]:
-                state["next_check"] = t + check_every
-                if stop(self):
-                    return False
-            return True
-
-        mbs.SetPostStepUserFunction(post_step)
-        if not self.recording.t:
-            q = np.asarray(sysdata.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial))
-            qd = np.asarray(sysdata.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial))
-            self._record(0.0, q, qd)
-        mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.RK44)
+            if stop is not None and stop(self):
+                break
         wall = time.perf_counter() - t_wall0
-        self.steps_done = state["step"]
         if progress:
             sys.stderr.write("\n")
-        if state["failure"]:
-            raise DivergenceError(state["failure"])
+        if failure:
+            raise DivergenceError(failure)
         return wall
 
     def sensor_data(self, name: str) -> np.ndarray:
-        return np.asarray(self.mbs.GetSensorStoredData(self.sensor_numbers[name]))
+        """A sensor's rows [t, values...] over all chunks run so far."""
+        chunks = self._sensor_chunks.get(name)
+        return np.concatenate(chunks) if chunks else np.asarray(self.mbs.GetSensorStoredData(self.sensor_numbers[name]))

@@ -43,16 +43,20 @@ def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i
     return float(np.sum(acc[i1, 1:] - acc[i0, 1:]) / dt), float((theta_c[i1] - theta_c[i0]) / dt)
 
 
+MIN_WINDOW = 0.025  # s; a 25 ms mean of the default case scatters by 0.6 % (docs/model.md §10.1)
+
+
 def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
-                         fraction: float = 0.25, min_window: float = 2.0e-3) -> StableWindow:
-    """The stable stage: the last window of length L = max(min_window, fraction * t_end) is
-    accepted when its mean total dissipated power and mean cage speed both differ from the
-    previous window of the same length by less than ``tol`` (relative).  Because L grows
-    with the run, a slow drift is caught rather than mistaken for a plateau."""
+                         fraction: float = 0.25, min_window: float = MIN_WINDOW) -> StableWindow:
+    """The stable stage: the last 2 L of the run, L = max(min_window, fraction * t_end), is
+    accepted when the mean total dissipated power and the mean cage speed of its two halves
+    differ by less than ``tol`` (relative); its mean is taken over both halves.  Because L
+    grows with the run, a drift slower than the window is caught for runs that start far
+    from the stable stage; a start close to it is the job of models.steady_start."""
     t_end = float(t[-1])
     length = max(min_window, fraction * t_end)
-    crit = (f"|mean(last {fraction:.0%} of run) - mean(the {fraction:.0%} before)| < {tol:.0%} "
-            "for total dissipated power and cage speed")
+    crit = (f"|mean(last L) - mean(the L before)| < {tol:.0%} for total dissipated power and cage speed, "
+            f"L = max({min_window * 1e3:g} ms, {fraction:.0%} of the run); stable stage = the last 2 L")
     if t_end < 2.0 * length or len(t) < 4:
         i0 = 0
         return StableWindow(float(t[i0]), t_end, i0, len(t) - 1, False, crit)
@@ -62,7 +66,7 @@ def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, to
     p1, w1 = window_means(t, acc, theta_c, i0, i1)
     p2, w2 = window_means(t, acc, theta_c, i1, i2)
     ok = (abs(p2 - p1) <= tol * abs(p2)) and (abs(w2 - w1) <= tol * max(abs(w2), 1e-9))
-    return StableWindow(float(t[i1]), t_end, i1, i2, bool(ok), crit)
+    return StableWindow(float(t[i0]), t_end, i0, i2, bool(ok), crit)
 
 
 def kinetic_energy(q: np.ndarray, qd: np.ndarray, d: Derived, z: int) -> np.ndarray:

@@ -34,10 +34,13 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--engine", choices=["exudyn", "ode"], default="exudyn", help="dynamics engine")
     ap.add_argument("--t-end", type=float, help="simulated time / s (default: until converged)")
     ap.add_argument("--t-max", type=float, default=1.0, help="upper bound of simulated time / s [1.0]")
-    ap.add_argument("--step", type=float, default=1.0e-6, help="RK4 step / s [1e-6]")
-    ap.add_argument("--record-period", type=float, default=2.0e-5, help="recording period / s [2e-5]")
+    ap.add_argument("--step", type=float, default=2.0e-6, help="RK4 step / s [2e-6]")
+    ap.add_argument("--record-period", type=float, default=1.0e-4, help="recording period / s [1e-4]")
+    ap.add_argument("--start", choices=["balanced", "epicyclic"], default="balanced",
+                    help="initial state: torque-balanced (models/steady_start.py) or epicyclic speeds [balanced]")
     ap.add_argument("--speed-fraction", type=float, default=1.0,
-                    help="initial roller and cage speed as a fraction of the epicyclic speed [1.0]")
+                    help="with --start epicyclic: initial roller and cage speed as a fraction of the epicyclic "
+                         "speed [1.0]")
     ap.add_argument("--tol", type=float, default=0.01, help="stable-stage convergence tolerance [0.01]")
     ap.add_argument("--out", type=Path, default=Path("out/default_case"), help="output folder")
     ap.add_argument("--no-plots", action="store_true", help="skip the figures")
@@ -92,13 +95,16 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"running {a.engine}: {params.operating.inner_speed_rpm:.0f} r/min, {params.operating.radial_load:g} N, "
           f"{params.pocket.shape} pocket (alpha {params.pocket.alpha_deg:g}, beta {params.pocket.beta_deg:g} deg), "
-          f"{params.geometry.n_rollers} rollers, step {a.step:g} s", file=sys.stderr)
+          f"{params.geometry.n_rollers} rollers, step {a.step:g} s, {a.start} start", file=sys.stderr)
     try:
         summary, arr, _ = run_case(params, engine=a.engine, step=a.step, t_end=a.t_end, t_max=a.t_max,
                                    record_period=a.record_period, speed_fraction=a.speed_fraction, tol=a.tol,
-                                   progress=not a.quiet)
+                                   progress=not a.quiet, start=a.start)
     except RuntimeError as err:
         model = getattr(err, "model", None)
+        if model is None:
+            print(f"run_case.py: the balanced start failed: {err}", file=sys.stderr)
+            return 1
         print(f"run_case.py: the simulation diverged: {err}", file=sys.stderr)
         if model is not None and len(model.recording.t) > 4:
             from models.results import detect_stable_window, summarise

@@ -1,0 +1,58 @@
+"""The torque-balanced start (models/steady_start.py)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from models.derived import derive
+from models.initial_state import quasi_static_state
+from models.parameters import BearingParams
+from models.steady_start import _burst, _scale_set_speed, balanced_start, set_angular_momentum
+
+P8 = BearingParams().replace(geometry__n_rollers=8)
+
+
+def test_angular_momentum_of_a_rigid_rotation():
+    """All of rollers and cage turning rigidly at w about the axis: L = w (J_c + sum(m rho^2 + J_r))."""
+    p = P8
+    d = derive(p)
+    z = p.geometry.n_rollers
+    w = 321.0
+    rho = 0.06
+    n = 3 * (z + 2)
+    y = np.zeros(2 * n + 6)
+    for j in range(z):
+        a = 2 * math.pi * j / z
+        k = 3 * (j + 1)
+        y[k], y[k + 1] = rho * math.cos(a), rho * math.sin(a)
+        y[n + k], y[n + k + 1], y[n + k + 2] = -w * y[k + 1], w * y[k], w
+    y[n + 3 * (z + 1) + 2] = w
+    y[n + 2] = 9999.0  # the inner ring is not part of the set
+    expected = w * (d.cage_inertia_kg_m2 + z * (d.roller_mass_kg * rho**2 + d.roller_inertia_kg_m2))
+    assert set_angular_momentum(y, d, z) == pytest.approx(expected, rel=1e-12)
+    scaled = _scale_set_speed(y, z, 0.5)
+    assert set_angular_momentum(scaled, d, z) == pytest.approx(0.5 * expected, rel=1e-12)
+    assert scaled[n + 2] == 9999.0
+
+
+def test_balanced_start_cancels_the_net_torque():
+    """At 100 N the set is braked at the epicyclic speed; from the balanced start the net
+    external torque on cage + rollers (dL/dt over a burst of the free motion) is a small
+    fraction of that, and the cage runs well below the epicyclic speed (skidding)."""
+    from models.ode_model import OdeBearing
+
+    p = P8
+    d = derive(p)
+    b = balanced_start(p)
+    q0, v0, _ = quasi_static_state(p, d, 1.0)
+    model = OdeBearing(p, step=4e-6, q0=q0, v0=v0)
+    t_epi, _, _ = _burst(model, model.y.copy(), 0.04, 0.015)
+    y_bal = np.concatenate([b.q0, b.v0, np.zeros(6)])
+    t_bal, w_bal, _ = _burst(model, y_bal, 0.04, 0.015)
+    assert t_epi < 0.0
+    assert abs(t_bal) < 0.05 * abs(t_epi)
+    assert 0.02 * d.epicyclic_cage_speed_rad_s < w_bal < 0.9 * d.epicyclic_cage_speed_rad_s
+    assert b.iterations and all(math.isfinite(it["net_torque_Nm"]) for it in b.iterations)
