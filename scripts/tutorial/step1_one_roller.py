@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Tutorial step 1: one roller between a fixed outer ring and a driven inner ring, normal contact only.
+
+Exudyn items: two ``NodeRigidBody2D`` + ``ObjectRigidBody2D`` (inner ring, roller), two
+``CoordinateConstraint`` that hold the ring centre (ground constraints, which the explicit
+solver eliminates), ``MarkerNodePosition`` / ``MarkerNodeCoordinate``, a constant
+``LoadForceVector`` (gravity) and a ``LoadForceVector`` whose Python user function evaluates
+the two Hertz line contacts (exponent 10/9, Lee-Wang damping: ``contact_callbacks.laws``),
+``SensorNode`` for the results.
+
+The roller is released 2 um short of the outer raceway, orbiting at the epicyclic cage speed
+of 24 000 r/min; the centrifugal force throws it onto the outer raceway, where it bounces and
+settles at F_out = m w^2 rho.  Without traction it never starts to spin.
+
+    python scripts/tutorial/step1_one_roller.py [--short] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import common  # noqa: E402,I001  (puts the project root on sys.path, selects the Agg backend)
+
+import exudyn as exu  # noqa: E402
+import exudyn.itemInterface as eii  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from contact_callbacks.laws import hertz_lee_wang  # noqa: E402
+from models.derived import derive  # noqa: E402
+from models.parameters import BearingParams  # noqa: E402
+
+STEP = 1.0e-6  # s, RK4 step (docs/model.md §9: h w = 0.24 for the raceway contact)
+RELEASE_GAP = 2.0e-6  # m, the roller starts this far inside the outer raceway
+
+
+def raceway_normal_forces(x: float, y: float, vx: float, vy: float, ring: np.ndarray, ring_t: np.ndarray,
+                          c: dict[str, float]) -> tuple[float, float, np.ndarray, np.ndarray]:
+    """Normal forces of the inner and outer raceway contacts of one roller (eq. 6, Lee-Wang).
+
+    Returns (F_in, F_out, n_in, n_out): magnitudes >= 0 and unit normals; the force on the roller
+    is +F_in n_in - F_out n_out (n_in from the ring centre to the roller, n_out from the origin)."""
+    dx, dy = x - ring[0], y - ring[1]
+    dist = math.hypot(dx, dy)
+    n_in = np.array([dx / dist, dy / dist])
+    delta_in = c["R_in"] + c["r"] - dist
+    ddot_in = -((vx - ring_t[0]) * n_in[0] + (vy - ring_t[1]) * n_in[1])
+    f_in = float(hertz_lee_wang(delta_in, ddot_in, c["K"], c["C"]))
+    dist = math.hypot(x, y)
+    n_out = np.array([x / dist, y / dist])
+    delta_out = dist + c["r"] - c["R_out"]
+    ddot_out = vx * n_out[0] + vy * n_out[1]
+    f_out = float(hertz_lee_wang(delta_out, ddot_out, c["K"], c["C"]))
+    return f_in, f_out, n_in, n_out
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    a = common.parse_args(argv, __doc__)
+    t_end = 1.0e-3 if a.short else 3.0e-3
+    p = BearingParams()
+    d = derive(p)
+    c = {"R_in": 0.5 * d.inner_raceway_diameter_m, "R_out": 0.5 * d.outer_raceway_diameter_m,
+         "r": d.roller_radius_m, "K": d.stiffness_raceway_N_m10_9, "C": d.damping_raceway}
+    m_r, grav = d.roller_mass_kg, p.operating.gravity
+    w_ring = d.inner_speed_rad_s
+    w_orbit0 = d.epicyclic_cage_speed_rad_s
+    rho0 = c["R_out"] - c["r"] - RELEASE_GAP
+    psi0 = -0.5 * math.pi  # at the bottom
+
+    # ---- the system ------------------------------------------------------------------
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    # inner ring: a planar rigid body spinning at w_ring, its centre held at the origin
+    ring = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
+                                           initialVelocities=[0.0, 0.0, w_ring]))
+    mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=ring, mass=d.inner_ring_mass_kg,
+                                        inertia=d.inner_ring_inertia_kg_m2))
+    ground = mbs.AddNode(eii.NodePointGround())
+    m_ground = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    for k in (0, 1):  # x and y of the ring = 0: ground constraints, eliminated by the explicit solver
+        m_ring_k = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ring, coordinate=k))
+        mbs.AddObject(eii.CoordinateConstraint(markerNumbers=[m_ground, m_ring_k]))
+    # roller: absolute coordinates [x, y, phi] (reference coordinates zero)
+    roller = mbs.AddNode(eii.NodeRigidBody2D(
+        referenceCoordinates=[0.0, 0.0, 0.0],
+        initialCoordinates=[rho0 * math.cos(psi0), rho0 * math.sin(psi0), 0.0],
+        initialVelocities=[-w_orbit0 * rho0 * math.sin(psi0), w_orbit0 * rho0 * math.cos(psi0), 0.0]))
+    mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=roller, mass=m_r, inertia=d.roller_inertia_kg_m2))
+    m_roller = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=roller))
+    mbs.AddLoad(eii.LoadForceVector(markerNumber=m_roller, loadVector=[0.0, -m_r * grav, 0.0]))  # gravity
+
+    ovt = exu.OutputVariableType
+
+    def contact_load(mbs_: Any, t: float, load_vector: Any) -> list[float]:
+        """Called at every RK stage with the stage state in the 'current' configuration."""
+        q = mbs_.GetNodeOutput(roller, ovt.Coordinates)
+        v = mbs_.GetNodeOutput(roller, ovt.Coordinates_t)
+        qr = mbs_.GetNodeOutput(ring, ovt.Coordinates)
+        vr = mbs_.GetNodeOutput(ring, ovt.Coordinates_t)
+        f_in, f_out, n_in, n_out = raceway_normal_forces(q[0], q[1], v[0], v[1], qr, vr, c)
+        f = f_in * n_in - f_out * n_out
+        return [float(f[0]), float(f[1]), 0.0]
+
+    mbs.AddLoad(eii.LoadForceVector(markerNumber=m_roller, loadVectorUserFunction=contact_load))
+    # the reaction -f on the ring acts on its constrained x, y and has no moment: not applied
+    s_q = mbs.AddSensor(eii.SensorNode(nodeNumber=roller, storeInternal=True, outputVariableType=ovt.Coordinates))
+    s_v = mbs.AddSensor(eii.SensorNode(nodeNumber=roller, storeInternal=True,
+                                       outputVariableType=ovt.Coordinates_t))
+    s_w = mbs.AddSensor(eii.SensorNode(nodeNumber=ring, storeInternal=True,
+                                       outputVariableType=ovt.AngularVelocity))
+    mbs.Assemble()
+    common.solve(mbs, common.rk4_settings(t_end, STEP, sensor_period=2.0e-6))
+
+    # ---- post-processing: the same law on the stored states ----------------------------
+    qs, vs, ws = common.sensor(mbs, s_q), common.sensor(mbs, s_v), common.sensor(mbs, s_w)
+    t = qs[:, 0]
+    zero3 = np.zeros(3)
+    forces = np.array([raceway_normal_forces(qs[i, 1], qs[i, 2], vs[i, 1], vs[i, 2], zero3, zero3, c)[:2]
+                       for i in range(len(t))])
+    rho = np.hypot(qs[:, 1], qs[:, 2])
+    w_orbit = (qs[:, 1] * vs[:, 2] - qs[:, 2] * vs[:, 1]) / rho**2
+    f_cf = m_r * w_orbit**2 * rho
+    late = t >= 0.75 * t[-1]
+    res = {
+        "t_end_s": float(t[-1]),
+        "outer_force_N": float(np.mean(forces[late, 1])),
+        "centrifugal_force_N": float(np.mean(f_cf[late])),
+        "inner_force_max_N": float(np.max(forces[:, 0])),
+        "orbit_speed_rad_s": float(np.mean(w_orbit[late])),
+        "roller_spin_max_rad_s": float(np.max(np.abs(vs[:, 3]))),
+        "ring_speed_rad_s": float(ws[-1, 3]),
+        "release_radius_m": rho0,
+        "release_orbit_speed_rad_s": w_orbit0,
+        "outer_raceway_radius_m": c["R_out"],
+        "roller_radius_m": c["r"],
+        "roller_mass_kg": m_r,
+    }
+
+    # ---- figure -----------------------------------------------------------------------
+    fig, ax = plt.subplots(3, 1, figsize=(7.5, 7.5), sharex=True)
+    tm = t * 1e3
+    ax[0].plot(tm, (rho + c["r"] - c["R_out"]) * 1e6, color="tab:blue")
+    ax[0].axhline(0.0, color="k", lw=0.8)
+    delta_static = (res["centrifugal_force_N"] / c["K"]) ** 0.9
+    ax[0].axhline(delta_static * 1e6, color="k", ls="--", lw=1,
+                  label=f"static Hertz interference $(F_c/K)^{{0.9}}$ = {delta_static * 1e6:.2f} um")
+    ax[0].legend(loc="lower right", fontsize=8)
+    ax[0].set_ylabel("interference at the\nouter raceway / um")
+    ax[0].set_title("Step 1: one roller, normal contact only (24 000 r/min, orbit at the epicyclic speed)")
+    ax[1].plot(tm, forces[:, 1], color="tab:red", label="outer contact force (Hertz 10/9 + Lee-Wang)")
+    ax[1].plot(tm, f_cf, color="k", ls="--", lw=1, label=r"centrifugal force $m\,\omega_{orbit}^2\rho$")
+    ax[1].plot(tm, forces[:, 0], color="tab:green", lw=1, label="inner contact force (open: clearance)")
+    ax[1].set_ylabel("force / N")
+    ax[1].legend(loc="upper right", fontsize=8)
+    ax[2].plot(tm, vs[:, 3], color="tab:purple", label="roller spin")
+    ax[2].plot(ws[:, 0] * 1e3, ws[:, 3], color="tab:gray", label="inner ring speed (driven)")
+    ax[2].set_ylabel("angular speed / (rad/s)")
+    ax[2].set_xlabel("time / ms")
+    ax[2].legend(loc="center right", fontsize=8)
+    fig.tight_layout()
+    res["figure"] = str(common.save(fig, a.out, "step1_one_roller.png"))
+    common.report("step 1", res)
+    return res
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,332 @@
+#!/usr/bin/env python3
+"""Tutorial step 3: all 26 rollers, the inner ring free under the radial load, the load distribution.
+
+The inner ring now floats (x, y free) under the radial load W = 900 N and its weight; its speed
+(24 000 r/min) is prescribed by the drive torque that cancels every other moment on it.  The
+rollers start at the epicyclic speeds, seated on the outer raceway by centrifugal force (no
+cage yet).  The ring drops into the rollers and settles; the roller forces are compared with
+the quasi-static load distribution (inner and outer contacts in series, Q_out = Q_in + F_c).
+
+New Exudyn items: one ``ObjectGenericODE2`` over all 27 nodes whose ``forceUserFunction`` is one
+call of a numba-compiled kernel (every contact at once), and a ``PostStepUserFunction`` that
+records the state.  The same model is also built with 53 Python ``LoadForceVector`` /
+``LoadTorqueVector`` user functions and timed for a few steps: both give the same motion, the
+compiled callback is many times faster (numbers in /work/shared/notes/exudyn-facts.md).
+
+    python scripts/tutorial/step3_all_rollers.py [--short] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import common  # noqa: E402,I001
+
+import exudyn as exu  # noqa: E402
+import exudyn.itemInterface as eii  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.optimize import brentq  # noqa: E402
+
+from contact_callbacks import laws  # noqa: E402
+from contact_callbacks.jit_cache import invalidate_stale_cache  # noqa: E402
+from contact_callbacks.laws import hertz_elastic_force, hertz_lee_wang, traction_coefficient  # noqa: E402
+from models.derived import derive  # noqa: E402
+from models.parameters import BearingParams  # noqa: E402
+from step2_traction import contact_constants, raceway_contacts  # noqa: E402
+
+# numba's cache tracks only this file; the kernel inlines the laws, so drop the cache when they change
+invalidate_stale_cache(__file__, [laws.__file__])
+
+STEP = 1.0e-6
+LOAD = 900.0  # N, the top of the paper's load range
+RECORD_EVERY = 10  # steps
+
+
+# ---------------------------------------------------------------------- compiled kernel
+@numba.njit(cache=True)
+def raceway_kernel(q, qd, par, F, rec):  # noqa: ANN001, ANN201 - numba kernel
+    """Generalized forces of all nodes [ring, rollers 1..Z]: both raceway contacts of every roller
+    (the same law as step 2's ``raceway_contacts``), gravity, the radial load, the drive torque.
+
+    par = [Z, r, R_in, R_out, K, C, A, B, Cc, D, v_reg, m_roller, m_ring, g, W]; rec (Z, 6) gets
+    [Fn_in, Ft_in, u_in, Fn_out, Ft_out, u_out]; returns the drive torque."""
+    z = int(par[0])
+    r, R_in, R_out, K, C = par[1], par[2], par[3], par[4], par[5]
+    A, B, Cc, D, vreg = par[6], par[7], par[8], par[9], par[10]
+    F[:] = 0.0
+    xi, yi, vxi, vyi, wi = q[0], q[1], qd[0], qd[1], qd[2]
+    for j in range(z):
+        k = 3 * (j + 1)
+        x, y, vx, vy, w = q[k], q[k + 1], qd[k], qd[k + 1], qd[k + 2]
+        # inner contact
+        dx, dy = x - xi, y - yi
+        dist = math.sqrt(dx * dx + dy * dy)
+        nx, ny = dx / dist, dy / dist
+        fn = hertz_lee_wang(R_in + r - dist, -((vx - vxi) * nx + (vy - vyi) * ny), K, C)
+        u = (vx + w * r * ny - (vxi - wi * R_in * ny)) * (-ny) + (vy - w * r * nx - (vyi + wi * R_in * nx)) * nx
+        ft = traction_coefficient(u, A, B, Cc, D, vreg) * fn
+        gx, gy = fn * nx + ft * ny, fn * ny - ft * nx
+        F[k] += gx
+        F[k + 1] += gy
+        F[k + 2] += (-r * nx) * gy - (-r * ny) * gx
+        F[0] -= gx
+        F[1] -= gy
+        F[2] += (R_in * nx) * (-gy) - (R_in * ny) * (-gx)
+        rec[j, 0], rec[j, 1], rec[j, 2] = fn, ft, u
+        # outer contact (fixed ring at the origin)
+        dist = math.sqrt(x * x + y * y)
+        nx, ny = x / dist, y / dist
+        fn = hertz_lee_wang(dist + r - R_out, vx * nx + vy * ny, K, C)
+        u = (vx - w * r * ny) * (-ny) + (vy + w * r * nx) * nx
+        ft = traction_coefficient(u, A, B, Cc, D, vreg) * fn
+        gx, gy = -fn * nx + ft * ny, -fn * ny - ft * nx
+        F[k] += gx
+        F[k + 1] += gy - par[11] * par[13]  # + gravity
+        F[k + 2] += (r * nx) * gy - (r * ny) * gx
+        rec[j, 3], rec[j, 4], rec[j, 5] = fn, ft, u
+    F[1] -= par[12] * par[13] + par[14]  # ring weight and radial load
+    m_drive = -F[2]  # prescribed ring speed: the drive torque cancels every other moment
+    F[2] = 0.0
+    return m_drive
+
+
+# ---------------------------------------------------------------------- quasi-static theory
+def roller_equilibrium(psi: float, u: float, c: dict[str, float], f_cf: float) -> tuple[float, float, float]:
+    """(Q_in, Q_out, radius rho) of a roller at angle psi with the ring dropped by u: the roller sits where
+    K d_out^(10/9) = K d_in^(10/9) + F_c (both contacts in series, centrifugal force F_c)."""
+    K, r, R_in, R_out = c["K"], c["r"], c["R_in"], c["R_out"]
+
+    def d_in(rho: float) -> float:
+        return R_in + r - math.hypot(rho * math.cos(psi), rho * math.sin(psi) + u)
+
+    def balance(rho: float) -> float:
+        return float(hertz_elastic_force(rho + r - R_out, K) - hertz_elastic_force(d_in(rho), K)) - f_cf
+
+    rho = brentq(balance, R_out - r - 1e-3, R_out - r + 1e-3, xtol=1e-15)
+    return float(hertz_elastic_force(d_in(rho), K)), float(hertz_elastic_force(rho + r - R_out, K)), rho
+
+
+def ring_drop(psi: np.ndarray, c: dict[str, float], f_cf: float, load: float) -> float:
+    """Quasi-static ring drop u: the inner forces of rollers at the angles psi carry the load."""
+    def balance(u: float) -> float:
+        return sum(-roller_equilibrium(p, u, c, f_cf)[0] * math.sin(p) for p in psi) - load
+
+    return brentq(balance, 0.0, 2e-4, xtol=1e-14)
+
+
+def build(p: BearingParams, python_loads: bool, quasi_static_start: bool = True) -> dict[str, Any]:
+    """The Exudyn system: ring + Z rollers, forces by one compiled ObjectGenericODE2 callback or by
+    2Z + 1 Python load user functions.  Start: the quasi-static state (ring dropped, rollers seated
+    by their contact forces) or the ring centred and the rollers seated by centrifugal force only."""
+    d = derive(p)
+    c = contact_constants(p)
+    z = p.geometry.n_rollers
+    w_c, w_r = d.epicyclic_cage_speed_rad_s, d.epicyclic_roller_speed_rad_s
+    psis = 2.0 * math.pi * np.arange(z) / z
+    ring_load = p.operating.radial_load + d.inner_ring_mass_kg * p.operating.gravity
+    if quasi_static_start:
+        u0 = ring_drop(psis, c, d.centrifugal_force_N, ring_load)
+        rho0 = [roller_equilibrium(psi, u0, c, d.centrifugal_force_N)[2] for psi in psis]
+    else:
+        u0 = 0.0
+        rho0 = [c["R_out"] - c["r"] + (d.centrifugal_force_N / c["K"]) ** 0.9] * z
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    nodes = [mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0], initialCoordinates=[0.0, -u0, 0.0],
+                                             initialVelocities=[0.0, 0.0, d.inner_speed_rad_s]))]
+    mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=nodes[0], mass=d.inner_ring_mass_kg,
+                                        inertia=d.inner_ring_inertia_kg_m2))
+    for psi, rho in zip(psis, rho0, strict=True):
+        nodes.append(mbs.AddNode(eii.NodeRigidBody2D(
+            referenceCoordinates=[0.0, 0.0, 0.0],
+            initialCoordinates=[rho * math.cos(psi), rho * math.sin(psi), 0.0],
+            initialVelocities=[-w_c * rho * math.sin(psi), w_c * rho * math.cos(psi), w_r])))
+        mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=nodes[-1], mass=d.roller_mass_kg,
+                                            inertia=d.roller_inertia_kg_m2))
+    par = np.array([z, c["r"], c["R_in"], c["R_out"], c["K"], c["C"], c["A"], c["B"], c["Cc"], c["D"], c["v_reg"],
+                    d.roller_mass_kg, d.inner_ring_mass_kg, p.operating.gravity, p.operating.radial_load])
+    F = np.zeros(3 * (z + 1))
+    rec = np.zeros((z, 6))
+    sysdata = mbs.systemData
+    if not python_loads:
+        def force_callback(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> np.ndarray:
+            raceway_kernel(np.asarray(q), np.asarray(q_t), par, F, rec)
+            return F
+
+        # zero mass matrix (the default): the masses are in the rigid bodies
+        mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=nodes, forceUserFunction=force_callback))
+    else:
+        g_r = d.roller_mass_kg * p.operating.gravity
+
+        def roller_contact(j: int) -> np.ndarray:
+            q = sysdata.GetODE2Coordinates()
+            v = sysdata.GetODE2Coordinates_t()
+            k = 3 * (j + 1)
+            return raceway_contacts(q[k], q[k + 1], v[k], v[k + 1], v[k + 2], q[0:3], v[0:3], c)
+
+        for j in range(z):
+            m_pos = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nodes[j + 1]))
+            m_rig = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=nodes[j + 1]))
+
+            def f_load(mbs_: Any, t: float, lv: Any, j: int = j) -> list[float]:
+                f = roller_contact(j)
+                return [float(f[0]), float(f[1]) - g_r, 0.0]
+
+            def m_load(mbs_: Any, t: float, lv: Any, j: int = j) -> list[float]:
+                return [0.0, 0.0, float(roller_contact(j)[2])]
+
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=m_pos, loadVectorUserFunction=f_load))
+            mbs.AddLoad(eii.LoadTorqueVector(markerNumber=m_rig, loadVectorUserFunction=m_load))
+        def ring_force(mbs_: Any, t: float, lv: Any) -> list[float]:
+            fx = fy = 0.0
+            for j in range(z):
+                f = roller_contact(j)
+                fx += f[3]
+                fy += f[4]
+            return [fx, fy - ring_load, 0.0]  # no torque: the drive cancels the contact moments
+
+        mbs.AddLoad(eii.LoadForceVector(markerNumber=mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nodes[0])),
+                                        loadVectorUserFunction=ring_force))
+    record: dict[str, list] = {"t": [], "q": [], "qd": []}
+    mbs.Assemble()
+    if not python_loads:  # compile the kernel (or load it from numba's cache) before timing anything
+        cfg = exu.ConfigurationType.Initial
+        raceway_kernel(np.asarray(sysdata.GetODE2Coordinates(configuration=cfg)),
+                       np.asarray(sysdata.GetODE2Coordinates_t(configuration=cfg)), par, F, rec)
+    return {"SC": SC, "mbs": mbs, "par": par, "c": c, "d": d, "z": z, "record": record}
+
+
+def run(model: dict[str, Any], t_end: float, every: int) -> float:
+    """Integrate (RK4), recording every ``every`` steps; returns the wall time per step in ms."""
+    rec = model["record"]
+    mbs = model["mbs"]
+    count = {"n": 0}
+    keep = (rec["t"], rec["q"], rec["qd"])
+
+    def post_step(mbs_: Any, t: float) -> bool:
+        count["n"] += 1
+        if count["n"] % every == 1 or every == 1:
+            keep[0].append(t)
+            keep[1].append(np.array(mbs_.systemData.GetODE2Coordinates()))
+            keep[2].append(np.array(mbs_.systemData.GetODE2Coordinates_t()))
+        return True
+
+    mbs.SetPostStepUserFunction(post_step)
+    settings = common.rk4_settings(t_end, STEP, sensor_period=1.0)
+    t0 = time.perf_counter()
+    common.solve(mbs, settings)
+    return 1e3 * (time.perf_counter() - t0) / settings.timeIntegration.numberOfSteps
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    a = common.parse_args(argv, __doc__)
+    t_end = 1.0e-3 if a.short else 3.0e-3
+    n_compare = 20 if a.short else 100
+    p = BearingParams().replace(operating__radial_load=LOAD)
+
+    # the same model twice for a few steps: Python loads against the compiled callback
+    slow = build(p, python_loads=True)
+    ms_python = run(slow, n_compare * STEP, every=n_compare)
+    fast = build(p, python_loads=False)
+    ms_compiled_short = run(fast, n_compare * STEP, every=n_compare)
+    q_slow, q_fast = slow["record"]["q"][-1], fast["record"]["q"][-1]
+    agree = float(np.max(np.abs(q_slow - q_fast)))
+
+    # the real run: compiled callback only, from the quasi-static state; then from the centred ring
+    model = build(p, python_loads=False)
+    ms_compiled = run(model, t_end, every=RECORD_EVERY)
+    drop_run = build(p, python_loads=False, quasi_static_start=False)
+    run(drop_run, t_end, every=RECORD_EVERY)
+    z, c, d, par = model["z"], model["c"], model["d"], model["par"]
+    t = np.asarray(model["record"]["t"])
+    q = np.asarray(model["record"]["q"])
+    qd = np.asarray(model["record"]["qd"])
+    F = np.zeros(3 * (z + 1))
+    recs = np.zeros((len(t), z, 6))
+    drive = np.zeros(len(t))
+    for i in range(len(t)):
+        drive[i] = raceway_kernel(q[i], qd[i], par, F, recs[i])
+    qr = q.reshape(len(t), z + 1, 3)
+    psi = np.degrees(np.arctan2(qr[:, 1:, 1] - qr[:, :1, 1], qr[:, 1:, 0] - qr[:, :1, 0]))
+    late = t >= 0.5 * t[-1]
+    # quasi-static comparison with the centrifugal force at the rollers' actual orbit speed
+    rho = np.hypot(qr[:, 1:, 0], qr[:, 1:, 1])
+    vr = qd.reshape(len(t), z + 1, 3)
+    w_orbit = (qr[:, 1:, 0] * vr[:, 1:, 1] - qr[:, 1:, 1] * vr[:, 1:, 0]) / rho**2
+    f_cf = float(np.mean(d.roller_mass_kg * w_orbit[late] ** 2 * rho[late]))
+    ring_load = LOAD + d.inner_ring_mass_kg * p.operating.gravity
+    # the ring equilibrium uses the rollers' angles at the last sample (they orbit: the drop ripples)
+    psi_now = np.radians(psi[-1])
+    u_qs = ring_drop(psi_now, c, f_cf, ring_load)
+    qin_now = np.array([roller_equilibrium(pp, u_qs, c, f_cf)[0] for pp in psi_now])
+    psi_grid = np.radians(np.linspace(-180.0, 180.0, 361))
+    grid = np.array([roller_equilibrium(pp, u_qs, c, f_cf)[:2] for pp in psi_grid])
+    qin_grid, qout_grid = grid[:, 0], grid[:, 1]
+    vertical = -np.sum(recs[:, :, 0] * np.sin(np.radians(psi)), axis=1)  # sum of inner forces, upwards
+    res = {
+        "t_end_s": float(t[-1]),
+        "ms_per_step_python_loads": ms_python,
+        "ms_per_step_compiled": ms_compiled,
+        "ms_per_step_compiled_short": ms_compiled_short,
+        "python_vs_compiled_max_dq_m": agree,
+        "ring_drop_um": float(-np.mean(q[late, 1]) * 1e6),
+        "ring_drop_quasi_static_um": u_qs * 1e6,
+        "max_inner_force_N": float(np.max(recs[late, :, 0])),
+        "max_inner_force_quasi_static_N": float(np.max(qin_grid)),
+        "inner_forces_now_rms_dev_N": float(np.sqrt(np.mean((recs[-1, :, 0] - qin_now) ** 2))),
+        "inner_forces_vertical_N": float(np.mean(vertical[late])),
+        "ring_load_N": ring_load,
+        "centrifugal_force_N": f_cf,
+        "drive_torque_mean_Nm": float(np.mean(drive[late])),
+    }
+
+    fig = plt.figure(figsize=(11, 7))
+    g = fig.add_gridspec(2, 3, height_ratios=[1.3, 1.0])
+    ax = fig.add_subplot(g[0, :])
+    sel = np.flatnonzero(late)
+    ax.plot(psi[sel].ravel(), recs[sel, :, 3].ravel(), ".", ms=2, color="tab:red", alpha=0.5,
+            label="outer contact, Exudyn (all samples of the second half)")
+    ax.plot(psi[sel].ravel(), recs[sel, :, 0].ravel(), ".", ms=2, color="tab:green", alpha=0.5,
+            label="inner contact, Exudyn")
+    ax.plot(np.degrees(psi_grid), qout_grid, color="darkred", lw=1.5, label="outer, quasi-static")
+    ax.plot(np.degrees(psi_grid), qin_grid, color="darkgreen", lw=1.5, label="inner, quasi-static")
+    ax.axhline(f_cf, color="k", ls=":", lw=1, label=f"centrifugal force {f_cf:.0f} N")
+    ax.set_xlim(-180, 180)
+    ax.set_xticks(np.arange(-180, 181, 45))
+    ax.set_xlabel("roller angle psi / deg (-90 = bottom, the load zone)")
+    ax.set_ylabel("contact force / N")
+    ax.set_title(f"Step 3: load distribution, {z} rollers, {LOAD:.0f} N, "
+                 f"{p.operating.inner_speed_rpm:.0f} r/min (no cage yet)")
+    ax.legend(fontsize=8, ncol=2, loc="upper right")
+    ax2 = fig.add_subplot(g[1, 0:2])
+    ax2.plot(t * 1e3, -q[:, 1] * 1e6, label="inner ring drop, started at the quasi-static state")
+    t_drop = np.asarray(drop_run["record"]["t"])
+    y_drop = np.asarray(drop_run["record"]["q"])[:, 1]
+    ax2.plot(t_drop * 1e3, -y_drop * 1e6, color="tab:orange", lw=0.8, label="started with the ring centred")
+    ax2.axhline(u_qs * 1e6, color="k", ls="--", lw=1, label="quasi-static drop")
+    ax2.set_xlabel("time / ms")
+    ax2.set_ylabel("drop / um")
+    ax2.legend(fontsize=8, loc="lower right")
+    ax3 = fig.add_subplot(g[1, 2])
+    bars = ax3.bar(["53 Python\nload functions", "1 compiled\nObjectGenericODE2"], [ms_python, ms_compiled],
+                   color=["tab:gray", "tab:blue"])
+    ax3.bar_label(bars, fmt="%.3g ms")
+    ax3.set_ylim(0.0, 1.2 * max(ms_python, ms_compiled))
+    ax3.set_ylabel("wall time per RK4 step / ms")
+    ax3.set_title("same model, same result", fontsize=9)
+    fig.tight_layout()
+    res["figure"] = str(common.save(fig, a.out, "step3_all_rollers.png"))
+    common.report("step 3", res)
+    return res
+
+
+if __name__ == "__main__":
+    main()
