@@ -1,0 +1,713 @@
+"""Parameter studies of the paper (sections 3.3-4): speed sweep (Fig. 6, 9, 12), load sweep (Fig. 7, 10),
+the L16 orthogonal test of the wall angles (Tables 4-6, Fig. 8) and V pocket vs arc pocket (Fig. 9-12).
+
+A study is a list of :class:`CaseSpec` (one operating point / pocket each).  :func:`run_study` runs them
+through a standard ``concurrent.futures`` executor (a local ``ProcessPoolExecutor`` or, given a Dask
+scheduler address, ``distributed.Client(address).get_executor()``), writes every finished case at once
+and atomically to ``<out>/cases/<case_id>.json`` (so an interrupted study resumes where it stopped), records
+a failing case as a row with its error text without stopping the others, and finally writes
+``<out>/<study>.csv``.  A case that has not reached its stable stage within ``t_max`` is kept with
+``converged = False``: its means are those of a transient and must be shown as such.
+
+Power columns: ``*_power_W`` are the paper's eqs. (14)-(18) averaged over the stable window,
+``dissipated_*_W`` the power truly dissipated in the model (exact window means of the energy
+accumulators).  ``total_power_sd_W`` / ``pocket_power_sd_W`` are the sample standard deviation
+(ddof = 1) of the dissipated-power means over 4 equal sub-windows of the stable window: the scatter of
+the stable-stage mean.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import inspect
+import io
+import json
+import math
+import multiprocessing
+import os
+import re
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from .orthogonal import PAPER_LEVELS_DEG, l16_design
+from .parameters import BearingParams, ParameterError
+
+#: Options passed to ``models.case.run_case`` by every spec (copied into each spec when it is built).
+DEFAULT_RUN_OPTIONS: dict[str, Any] = {"engine": "exudyn", "step": 2e-6, "t_max": 1.0, "tol": 0.01}
+
+
+#: Operating ranges of the paper: 12000-24000 r/min at 100 N (Fig. 6, 9, 12), 100-900 N at 24000 r/min
+#: (Fig. 7, 10).  The paper does not list its sample points; five evenly spaced ones are used.
+PAPER_SPEEDS_RPM: tuple[float, ...] = (12000.0, 15000.0, 18000.0, 21000.0, 24000.0)
+PAPER_LOADS_N: tuple[float, ...] = (100.0, 300.0, 500.0, 700.0, 900.0)
+LIGHT_LOAD_N = 100.0  # Table 5, Fig. 6, 9, 12
+CRITICAL_LOAD_N = 900.0  # Table 6
+HIGH_SPEED_RPM = 24000.0  # Tables 5, 6, Fig. 7, 10
+
+PocketSpec = tuple[str, float | None, float | None]  # ("v", alpha_deg, beta_deg) or ("arc", None, None)
+OPTIMISED_V: PocketSpec = ("v", 40.0, 50.0)  # section 3.4
+ARC: PocketSpec = ("arc", None, None)  # the "ordinary bearing" of section 4
+DEFAULT_POCKETS: tuple[PocketSpec, ...] = (OPTIMISED_V, ARC)
+#: The 16 V pockets of Table 4 (Fig. 6, 7 show them all).
+V_GRID_POCKETS: tuple[PocketSpec, ...] = tuple(("v", a, b) for a, b in l16_design())
+
+COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+ACC_COLUMNS = ("drive",) + COMPONENTS  # columns of arrays["acc"] (contact_callbacks.bearing_forces.ACC_NAMES)
+N_SUBWINDOWS = 4
+
+#: Columns of a result row, in CSV order.
+ROW_FIELDS: tuple[str, ...] = (
+    "case_id", "study", "speed_rpm", "load_N", "pocket", "alpha_deg", "beta_deg", "n_rollers",
+    "engine", "step_s", "converged", "window_t0_s", "window_t1_s", "simulated_s", "steps", "wall_s",
+    "pocket_power_W", "raceway_inner_power_W", "raceway_outer_power_W", "churning_power_W",
+    "cage_guide_power_W", "total_power_W",
+    "dissipated_pocket_W", "dissipated_raceway_inner_W", "dissipated_raceway_outer_W",
+    "dissipated_churning_W", "dissipated_cage_guide_W", "dissipated_total_W",
+    "total_power_sd_W", "pocket_power_sd_W",
+    "drive_power_W", "energy_residual", "cage_speed_rad_s", "cage_slip",
+    "wall_force_a_max_N", "wall_force_b_max_N", "wall_force_c_max_N", "wall_force_d_max_N",
+    "cage_guide_mean_force_N", "error",
+)
+_STR_FIELDS = frozenset({"case_id", "study", "pocket", "engine", "error"})
+_BOOL_FIELDS = frozenset({"converged"})
+
+_SAFE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]{0,199}$")
+# short, readable tags of the overrides the builders set, in case-id order
+_ID_TAGS: tuple[tuple[str, str], ...] = (
+    ("operating__inner_speed_rpm", "n"),
+    ("operating__radial_load", "W"),
+    ("pocket__shape", ""),
+    ("pocket__alpha_deg", "a"),
+    ("pocket__beta_deg", "b"),
+    ("geometry__n_rollers", "z"),
+)
+
+
+# -- case specs ------------------------------------------------------------------------------------------
+def _jsonable(obj: Any) -> Any:
+    """Plain-JSON copy (tuples -> lists, numpy scalars -> Python); used to compare specs with stored ones."""
+    return json.loads(json.dumps(obj, default=_json_default))
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.bool_):
+        return bool(o)
+    if isinstance(o, np.integer):
+        return int(o)
+    if isinstance(o, np.floating):
+        return float(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"{type(o).__name__} is not JSON serialisable")
+
+
+@dataclass(frozen=True)
+class CaseSpec:
+    """One case of a study: the parameter overrides (``BearingParams().replace(**overrides)``) and the
+    keyword arguments of ``models.case.run_case`` (``run_options``).  Hash and identity: (study, case_id)."""
+
+    study: str
+    case_id: str
+    overrides: dict[str, Any] = field(default_factory=dict, hash=False)
+    run_options: dict[str, Any] = field(default_factory=dict, hash=False)
+
+    def __post_init__(self) -> None:
+        if not _SAFE_ID.match(self.case_id) or ".." in self.case_id:
+            raise ValueError(f"case_id {self.case_id!r} is not a safe file name ([A-Za-z0-9._+-], no '..')")
+        if not _SAFE_ID.match(self.study):
+            raise ValueError(f"study {self.study!r} is not a safe file name ([A-Za-z0-9._+-])")
+        object.__setattr__(self, "overrides", dict(self.overrides))
+        object.__setattr__(self, "run_options", dict(self.run_options))
+
+    def params(self) -> BearingParams:
+        """The bearing of this case (raises ParameterError for bad overrides)."""
+        return BearingParams().replace(**self.overrides)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"study": self.study, "case_id": self.case_id, "overrides": _jsonable(self.overrides),
+                "run_options": _jsonable(self.run_options)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> CaseSpec:
+        return cls(d["study"], d["case_id"], dict(d["overrides"]), dict(d["run_options"]))
+
+    def same_case(self, other: CaseSpec | Mapping[str, Any]) -> bool:
+        """True when ``other`` (a spec or its dict) describes the same computation: equal case id,
+        overrides and run options (the study name does not matter, so studies share cases)."""
+        o = other.to_dict() if isinstance(other, CaseSpec) else other
+        return (o.get("case_id") == self.case_id and _jsonable(o.get("overrides")) == _jsonable(self.overrides)
+                and _jsonable(o.get("run_options")) == _jsonable(self.run_options))
+
+
+def _fmt_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "1" if v else "0"
+    if isinstance(v, int | np.integer):
+        return str(int(v))
+    if isinstance(v, float | np.floating):
+        f = float(v)
+        if math.isfinite(f) and f.is_integer() and abs(f) < 1e15:
+            return str(int(f))
+        return repr(f).replace("inf", "Inf")
+    return str(v)
+
+
+def case_id_for(overrides: Mapping[str, Any]) -> str:
+    """Deterministic, file-system-safe case id from the parameter overrides, e.g.
+    ``n24000_W100_v_a40_b50`` or ``n12000_W900_arc_z6``.  Overrides other than speed, load, pocket and
+    roller count are appended as ``group.field-value``; if any value had to be sanitised, a short hash of
+    the overrides is added so that ids stay unique.  24000 and 24000.0 give the same id."""
+    parts: list[str] = []
+    raw: list[str] = []
+    known = {k for k, _ in _ID_TAGS}
+    for key, tag in _ID_TAGS:
+        if key in overrides:
+            raw.append(tag + _fmt_value(overrides[key]))
+    for key in sorted(k for k in overrides if k not in known):
+        raw.append(key.replace("__", ".") + "-" + _fmt_value(overrides[key]))
+    sanitised = False
+    for r in raw:
+        s = re.sub(r"[^A-Za-z0-9._+-]", "-", r)
+        sanitised |= s != r
+        parts.append(s)
+    cid = "_".join(parts) if parts else "default"
+    if sanitised or len(cid) > 160:
+        import hashlib
+        digest = hashlib.sha1(json.dumps(_jsonable(dict(overrides)), sort_keys=True).encode()).hexdigest()[:10]
+        cid = cid[:160] + "_h" + digest
+    return cid
+
+
+@functools.cache
+def run_option_keys() -> frozenset[str]:
+    """Keyword arguments of ``models.case.run_case`` a spec may set (read from its signature)."""
+    from .case import run_case
+
+    return frozenset(inspect.signature(run_case).parameters) - {"params"}
+
+
+def _check_run_options(opts: Mapping[str, Any]) -> None:
+    unknown = set(opts) - run_option_keys()
+    if unknown:
+        raise ParameterError(f"unknown run option(s) {sorted(unknown)}; run_case accepts {sorted(run_option_keys())}")
+    if "engine" in opts and opts["engine"] not in ("exudyn", "ode"):
+        raise ParameterError(f"run option engine must be 'exudyn' or 'ode', got {opts['engine']!r}")
+    for key in ("step", "t_max", "record_period", "speed_fraction", "tol"):
+        v = opts.get(key)
+        if v is not None and not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+            raise ParameterError(f"run option {key} must be a finite number > 0, got {v!r}")
+    v = opts.get("t_end")
+    if v is not None and not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+        raise ParameterError(f"run option t_end must be None or a finite number > 0, got {v!r}")
+
+
+def make_spec(study: str, overrides: Mapping[str, Any], run_options: Mapping[str, Any] | None = None,
+              extra_overrides: Mapping[str, Any] | None = None) -> CaseSpec:
+    """A checked spec: overrides (plus ``extra_overrides``, e.g. ``geometry__n_rollers``) must build a
+    valid BearingParams; run options = a copy of DEFAULT_RUN_OPTIONS updated by ``run_options``."""
+    ov = {**dict(overrides), **dict(extra_overrides or {})}
+    BearingParams().replace(**ov)  # raises ParameterError naming the bad parameter
+    opts = {**DEFAULT_RUN_OPTIONS, **dict(run_options or {})}
+    _check_run_options(opts)
+    return CaseSpec(study, case_id_for(ov), ov, opts)
+
+
+def _pocket_overrides(pocket: PocketSpec) -> dict[str, Any]:
+    try:
+        shape, alpha, beta = pocket
+    except (TypeError, ValueError):
+        raise ParameterError(f"a pocket is ('v', alpha_deg, beta_deg) or ('arc', None, None), got {pocket!r}") from None
+    if shape == "v":
+        if alpha is None or beta is None:
+            raise ParameterError(f"a V pocket needs both wall angles, got {pocket!r}")
+        return {"pocket__shape": "v", "pocket__alpha_deg": float(alpha), "pocket__beta_deg": float(beta)}
+    if shape == "arc":
+        if alpha is not None or beta is not None:
+            raise ParameterError(f"the arc pocket has no wall angles: give ('arc', None, None), got {pocket!r}")
+        return {"pocket__shape": "arc"}
+    raise ParameterError(f"pocket shape must be 'v' or 'arc', got {shape!r}")
+
+
+def _operating(speed: float, load: float) -> dict[str, Any]:
+    return {"operating__inner_speed_rpm": float(speed), "operating__radial_load": float(load)}
+
+
+def _unique(specs: Iterable[CaseSpec]) -> list[CaseSpec]:
+    seen: dict[str, CaseSpec] = {}
+    for s in specs:
+        seen.setdefault(s.case_id, s)
+    return list(seen.values())
+
+
+def _nonempty(name: str, values: Sequence[Any]) -> list[Any]:
+    vals = list(values)
+    if not vals:
+        raise ParameterError(f"{name} must not be empty")
+    return vals
+
+
+def speed_sweep(speeds_rpm: Sequence[float] = PAPER_SPEEDS_RPM, load_N: float = LIGHT_LOAD_N,
+                pockets: Sequence[PocketSpec] = DEFAULT_POCKETS, *, study: str = "speed",
+                run_options: Mapping[str, Any] | None = None,
+                extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
+    """Inner-ring speed sweep at a fixed radial load for each pocket (Fig. 6: V pockets; Fig. 9, 12)."""
+    return _unique(make_spec(study, {**_operating(n, load_N), **_pocket_overrides(p)}, run_options, extra_overrides)
+                   for p in _nonempty("pockets", pockets) for n in _nonempty("speeds_rpm", speeds_rpm))
+
+
+def load_sweep(loads_N: Sequence[float] = PAPER_LOADS_N, speed_rpm: float = HIGH_SPEED_RPM,
+               pockets: Sequence[PocketSpec] = DEFAULT_POCKETS, *, study: str = "load",
+               run_options: Mapping[str, Any] | None = None,
+               extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
+    """Radial load sweep at a fixed inner-ring speed for each pocket (Fig. 7: V pockets; Fig. 10)."""
+    return _unique(make_spec(study, {**_operating(speed_rpm, w), **_pocket_overrides(p)}, run_options,
+                             extra_overrides)
+                   for p in _nonempty("pockets", pockets) for w in _nonempty("loads_N", loads_N))
+
+
+def orthogonal(load_N: float = LIGHT_LOAD_N, speed_rpm: float = HIGH_SPEED_RPM,
+               levels: Sequence[float] = PAPER_LEVELS_DEG, *, study: str | None = None,
+               run_options: Mapping[str, Any] | None = None,
+               extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
+    """The L16(4^2) orthogonal test of the V-pocket wall angles alpha, beta (Table 4; Table 5 at 100 N,
+    Table 6 at 900 N, both 24000 r/min), in the tables' run order.  Study name default
+    ``orthogonal_<load>N``."""
+    name = study or f"orthogonal_{_fmt_value(float(load_N))}N"
+    return [make_spec(name, {**_operating(speed_rpm, load_N), **_pocket_overrides(("v", a, b))}, run_options,
+                      extra_overrides)
+            for a, b in l16_design(levels, levels)]
+
+
+def v_vs_arc(speeds_rpm: Sequence[float] = PAPER_SPEEDS_RPM, loads_N: Sequence[float] = PAPER_LOADS_N, *,
+             speed_sweep_load_N: float = LIGHT_LOAD_N, load_sweep_speed_rpm: float = HIGH_SPEED_RPM,
+             pockets: Sequence[PocketSpec] = DEFAULT_POCKETS, study: str = "v_vs_arc",
+             run_options: Mapping[str, Any] | None = None,
+             extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
+    """Optimised V pocket vs ordinary arc pocket (section 4): the speed sweep at 100 N (Fig. 9, 11a-b, 12)
+    and the load sweep at 24000 r/min (Fig. 10, 11c); the shared point is run once."""
+    kw: dict[str, Any] = {"study": study, "run_options": run_options, "extra_overrides": extra_overrides}
+    return _unique(speed_sweep(speeds_rpm, speed_sweep_load_N, pockets, **kw)
+                   + load_sweep(loads_N, load_sweep_speed_rpm, pockets, **kw))
+
+
+# -- one case --------------------------------------------------------------------------------------------
+def base_row(spec: CaseSpec) -> dict[str, Any]:
+    """A row with the identifying columns of ``spec`` filled and every result column empty (NaN)."""
+    row: dict[str, Any] = dict.fromkeys(ROW_FIELDS, math.nan)
+    row.update(case_id=spec.case_id, study=spec.study, converged=False, error="",
+               engine=str(spec.run_options.get("engine", "")), step_s=spec.run_options.get("step", math.nan))
+    try:
+        p = spec.params()
+    except ParameterError:
+        ov = spec.overrides
+        row.update(speed_rpm=ov.get("operating__inner_speed_rpm", math.nan),
+                   load_N=ov.get("operating__radial_load", math.nan), pocket=ov.get("pocket__shape", ""),
+                   alpha_deg=ov.get("pocket__alpha_deg"), beta_deg=ov.get("pocket__beta_deg"),
+                   n_rollers=ov.get("geometry__n_rollers", math.nan))
+        return row
+    v = p.pocket.shape == "v"
+    row.update(speed_rpm=float(p.operating.inner_speed_rpm), load_N=float(p.operating.radial_load),
+               pocket=p.pocket.shape, alpha_deg=float(p.pocket.alpha_deg) if v else None,
+               beta_deg=float(p.pocket.beta_deg) if v else None, n_rollers=p.geometry.n_rollers)
+    return row
+
+
+def error_row(spec: CaseSpec, exc: BaseException) -> dict[str, Any]:
+    """The row of a failed case: identifying columns, converged False, ``error`` = the exception text
+    (``simulated_s`` = how far a diverged run got, when its model is attached)."""
+    row = base_row(spec)
+    row["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ").strip() or type(exc).__name__
+    model = getattr(exc, "model", None)
+    try:
+        if model is not None and len(model.recording.t):
+            row["simulated_s"] = float(model.recording.t[-1])
+    except Exception:  # noqa: BLE001 - a best-effort detail of an error row
+        pass
+    return row
+
+
+def stable_scatter(t: np.ndarray, acc: np.ndarray, t0: float, t1: float,
+                   n: int = N_SUBWINDOWS) -> tuple[float, float]:
+    """(total, pocket) scatter of the stable-stage mean: the window [t0, t1] is split into ``n`` equal
+    sub-windows, the mean dissipated power of each is (E(tb) - E(ta)) / (tb - ta) from the energy
+    accumulators (columns ACC_COLUMNS, J; E interpolated linearly between samples), and the sample
+    standard deviation (ddof = 1) of the ``n`` means is returned, W."""
+    t = np.asarray(t, dtype=float)
+    acc = np.asarray(acc, dtype=float)
+    if n < 2 or not (t1 > t0) or len(t) < 2:
+        return math.nan, math.nan
+    edges = np.linspace(t0, t1, n + 1)
+    e = np.column_stack([np.interp(edges, t, acc[:, k]) for k in range(acc.shape[1])])
+    means = np.diff(e, axis=0) / np.diff(edges)[:, None]
+    total = means[:, 1:1 + len(COMPONENTS)].sum(axis=1)
+    pocket = means[:, 1]
+    return float(np.std(total, ddof=1)), float(np.std(pocket, ddof=1))
+
+
+def row_from_summary(spec: CaseSpec, summary: Mapping[str, Any], arrays: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """The flat result row of a finished case (see ROW_FIELDS) from run_case's summary and arrays."""
+    row = base_row(spec)
+    t0, t1 = (float(x) for x in summary["stable_window_s"])
+    pl, dp = summary["power_loss_W"], summary["dissipated_power_W"]
+    walls = summary["pocket_wall_max_force_N"]
+    sd_total, sd_pocket = stable_scatter(arrays["t"], arrays["acc"], t0, t1)
+    row.update(
+        converged=bool(summary["stable_converged"]), window_t0_s=t0, window_t1_s=t1,
+        simulated_s=float(summary["simulated_s"]), steps=summary.get("steps", math.nan),
+        wall_s=float(summary["wall_s"]),
+        engine=str(summary.get("engine", row["engine"])),
+        total_power_W=float(pl["total"]), dissipated_total_W=float(dp["total"]),
+        total_power_sd_W=sd_total, pocket_power_sd_W=sd_pocket,
+        drive_power_W=float(summary["drive_power_W"]), energy_residual=float(summary["energy_residual"]),
+        cage_speed_rad_s=float(summary["cage_speed_rad_s"]), cage_slip=float(summary["cage_slip"]),
+        cage_guide_mean_force_N=float(summary["cage_guide_mean_force_N"]),
+    )
+    for c in COMPONENTS:
+        row[f"{c}_power_W"] = float(pl[c])
+        row[f"dissipated_{c}_W"] = float(dp[c])
+    for w in "abcd":
+        row[f"wall_force_{w}_max_N"] = float(walls[w])
+    return row
+
+
+def run_one(spec: CaseSpec, keep_summary: bool = False) -> dict[str, Any]:
+    """Run one case with ``models.case.run_case(spec.params(), **spec.run_options)`` and return its flat
+    row (ROW_FIELDS).  Exceptions (ParameterError, DivergenceError, ...) propagate; run_study turns them
+    into error rows.  ``keep_summary`` adds the whole summary under the key ``"summary"`` (run_study stores
+    it in the case's JSON file, not in the CSV)."""
+    from .case import run_case
+
+    params = spec.params()
+    summary, arrays, _ = run_case(params, **spec.run_options)
+    row = row_from_summary(spec, summary, arrays)
+    if keep_summary:
+        row["summary"] = summary
+    return row
+
+
+def _execute(case_fn: Callable[[CaseSpec], Mapping[str, Any]] | None,
+             spec: CaseSpec) -> tuple[dict[str, Any], dict[str, Any] | None, float]:
+    """Worker side: run one case, never raise for a failing case.  Returns (row, summary, seconds)."""
+    start = time.perf_counter()
+    try:
+        out = run_one(spec, keep_summary=True) if case_fn is None else case_fn(spec)
+        row = base_row(spec)
+        row.update(dict(out))
+        summary = row.pop("summary", None)
+        row["error"] = str(row.get("error") or "")
+        row["converged"] = bool(row.get("converged")) and not row["error"]
+    except Exception as exc:  # noqa: BLE001 - every failure becomes an error row
+        row, summary = error_row(spec, exc), None
+    row["case_id"], row["study"] = spec.case_id, spec.study
+    return row, summary, time.perf_counter() - start
+
+
+# -- files -----------------------------------------------------------------------------------------------
+def atomic_write_text(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, fsync, os.replace.
+    On any failure the temporary file is removed and an existing ``path`` is left untouched."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, 0o644)  # mkstemp creates 0600; results are meant to be shared
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
+
+
+def case_path(out_dir: str | Path, case_id: str) -> Path:
+    return Path(out_dir) / "cases" / f"{case_id}.json"
+
+
+def _case_json(spec: CaseSpec, row: Mapping[str, Any], summary: Mapping[str, Any] | None) -> str:
+    doc: dict[str, Any] = {"spec": spec.to_dict(), "row": dict(row)}
+    if summary is not None:
+        doc["summary"] = summary
+    return json.dumps(doc, indent=1, default=_json_default)
+
+
+def load_case(out_dir: str | Path, spec: CaseSpec) -> dict[str, Any] | None:
+    """The stored row of ``spec`` if ``<out>/cases/<case_id>.json`` exists, is readable and was computed
+    for the same overrides and run options; else None."""
+    p = case_path(out_dir, spec.case_id)
+    if not p.is_file():
+        return None
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(doc, dict) or not isinstance(doc.get("row"), dict) or not isinstance(doc.get("spec"), dict):
+        return None
+    if not spec.same_case(doc["spec"]):
+        return None
+    return doc["row"]
+
+
+def _csv_value(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool | np.bool_):
+        return "True" if v else "False"
+    if isinstance(v, float | np.floating):
+        return repr(float(v))
+    return str(v)
+
+
+def _sort_key(row: Mapping[str, Any]) -> tuple[Any, ...]:
+    def num(x: Any) -> float:
+        try:
+            f = float(x)
+        except (TypeError, ValueError):
+            return -math.inf
+        return -math.inf if math.isnan(f) else f
+
+    return (str(row.get("study", "")), str(row.get("pocket", "")), num(row.get("alpha_deg")),
+            num(row.get("beta_deg")), num(row.get("load_N")), num(row.get("speed_rpm")), str(row.get("case_id")))
+
+
+def sort_rows(rows: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Deterministic row order: study, pocket, alpha, beta, load, speed, case id."""
+    return [dict(r) for r in sorted(rows, key=_sort_key)]
+
+
+def rows_to_csv(rows: Iterable[Mapping[str, Any]]) -> str:
+    """CSV text of the rows (ROW_FIELDS first, any extra keys after, sorted; None -> empty cell)."""
+    rows = sort_rows(rows)
+    extra = sorted({k for r in rows for k in r} - set(ROW_FIELDS))
+    cols = list(ROW_FIELDS) + extra
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in rows:
+        w.writerow([_csv_value(r.get(c)) for c in cols])
+    return buf.getvalue()
+
+
+def read_csv(path: str | Path) -> list[dict[str, Any]]:
+    """Rows of a study CSV with types restored: ``converged`` bool, text columns str, others float
+    (empty cell -> NaN)."""
+    out: list[dict[str, Any]] = []
+    with open(path, newline="", encoding="utf-8") as fh:
+        for raw in csv.DictReader(fh):
+            row: dict[str, Any] = {}
+            for k, v in raw.items():
+                if k in _STR_FIELDS:
+                    row[k] = v or ""
+                elif k in _BOOL_FIELDS:
+                    row[k] = v.strip().lower() in ("true", "1", "yes")
+                else:
+                    try:
+                        row[k] = float(v) if v not in ("", None) else math.nan
+                    except ValueError:
+                        row[k] = v
+            out.append(row)
+    return out
+
+
+# -- progress --------------------------------------------------------------------------------------------
+def _fmt_duration(s: float) -> str:
+    if not math.isfinite(s):
+        return "?"
+    s = int(round(s))
+    if s >= 3600:
+        return f"{s // 3600}h{(s % 3600) // 60:02d}m"
+    if s >= 60:
+        return f"{s // 60}m{s % 60:02d}s"
+    return f"{s}s"
+
+
+class _Progress:
+    """One status line on stderr: done / running / failed / total and the estimated time left
+    (remaining cases / throughput of this session)."""
+
+    def __init__(self, label: str, total: int, resumed: int, enabled: bool, stream: TextIO | None = None) -> None:
+        self.label, self.total, self.resumed, self.enabled = label, total, resumed, enabled
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.start = time.monotonic()
+        self.done = resumed
+        self.failed = 0
+        self.running = 0
+        self._width = 0
+        self._last = ""
+
+    def line(self) -> str:
+        ran = self.done - self.resumed
+        left = self.total - self.done
+        elapsed = time.monotonic() - self.start
+        eta = elapsed / ran * left if ran else math.inf
+        return (f"{self.label}: {self.done}/{self.total} done ({self.resumed} resumed), {self.running} running, "
+                f"{self.failed} failed; elapsed {_fmt_duration(elapsed)}, left ~{_fmt_duration(eta if left else 0)}")
+
+    def show(self, force: bool = False) -> None:
+        if not self.enabled:
+            return
+        text = self.line()
+        if self.tty:
+            self._width = max(self._width, len(text))
+            self.stream.write("\r" + text.ljust(self._width))
+            self.stream.flush()
+        elif force or text.split(";")[0] != self._last.split(";")[0]:
+            self.stream.write(text + "\n")
+            self.stream.flush()
+        self._last = text
+
+    def close(self) -> None:
+        if self.enabled and self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+# -- the study runner ------------------------------------------------------------------------------------
+def _executor_capacity(executor: Executor, client: Any) -> int | None:
+    if client is not None:
+        try:
+            return int(sum(client.nthreads().values())) or None
+        except Exception:  # noqa: BLE001 - only used for the progress line
+            return None
+    n = getattr(executor, "_max_workers", None)
+    return int(n) if isinstance(n, int) else None
+
+
+def _shutdown(executor: Executor, client: Any, abort: bool) -> None:
+    if abort:
+        try:
+            executor.shutdown(wait=False, cancel_futures=True)  # type: ignore[call-arg]
+        except TypeError:  # distributed's ClientExecutor: wait=False cancels
+            executor.shutdown(wait=False)
+    else:
+        executor.shutdown(wait=True)
+    if client is not None:
+        client.close()
+
+
+def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor | None = None,
+              max_workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+              case_fn: Callable[[CaseSpec], Mapping[str, Any]] | None = None,
+              retry_failed: bool = False) -> list[dict[str, Any]]:
+    """Run ``specs`` (one or several studies) and write ``<out>/cases/<case_id>.json`` per case and
+    ``<out>/<study>.csv`` per study; return all rows (CSV order).
+
+    Parallelism through ``concurrent.futures`` only: ``executor`` if given (not shut down here), else a
+    Dask executor ``distributed.Client(scheduler).get_executor()`` when ``scheduler`` (an address such as
+    ``"tcp://127.0.0.1:8786"``) is given, else a ``ProcessPoolExecutor(max_workers or os.cpu_count())``.
+    Resume: a case whose JSON exists for the same overrides and run options is not run again (nor a
+    recorded failure, unless ``retry_failed``).  A case raising an exception becomes a row with ``error``
+    set and ``converged`` False and is stored too; a failure of the executor itself (a worker process
+    killed, a lost Dask worker) gives an error row in the CSV but is not stored, so a restart runs the
+    case again.  ``case_fn(spec) -> row`` replaces :func:`run_one` (tests; must be picklable for process
+    or Dask executors).  Progress on stderr when ``progress``.
+
+    The local pool uses the "spawn" start method (no fork of a process holding threads or an Exudyn
+    system), so a calling script needs the usual ``if __name__ == "__main__":`` guard."""
+    specs = list(specs)
+    if not specs:
+        raise ValueError("run_study: no cases")
+    if executor is not None and scheduler is not None:
+        raise ValueError("run_study: give either executor or scheduler, not both")
+    if max_workers is not None and max_workers < 1:
+        raise ValueError(f"run_study: max_workers must be >= 1, got {max_workers}")
+    unique: dict[str, CaseSpec] = {}
+    for s in specs:
+        other = unique.setdefault(s.case_id, s)
+        if other is not s and not other.same_case(s):
+            raise ValueError(f"run_study: case id {s.case_id!r} is used for different overrides / run options "
+                             f"(studies {other.study!r} and {s.study!r})")
+    out_dir = Path(out_dir)
+    (out_dir / "cases").mkdir(parents=True, exist_ok=True)
+
+    rows: dict[str, dict[str, Any]] = {}
+    todo: list[CaseSpec] = []
+    for cid, spec in unique.items():
+        stored = load_case(out_dir, spec)
+        if stored is not None and (not retry_failed or not stored.get("error")):
+            rows[cid] = stored
+        else:
+            todo.append(spec)
+
+    label = "+".join(dict.fromkeys(s.study for s in specs))
+    prog = _Progress(label, len(unique), len(rows), progress)
+    prog.failed = sum(1 for r in rows.values() if r.get("error"))
+    prog.show(force=True)
+    if todo:
+        own_executor = executor is None
+        client = None
+        if executor is None:
+            if scheduler is not None:
+                import distributed
+
+                client = distributed.Client(scheduler)
+                executor = client.get_executor(pure=False)
+            else:
+                executor = ProcessPoolExecutor(max_workers=max_workers or os.cpu_count() or 1,
+                                               mp_context=multiprocessing.get_context("spawn"))
+        capacity = _executor_capacity(executor, client)
+        futures: dict[Future, CaseSpec] = {}
+        try:
+            for s in todo:
+                futures[executor.submit(_execute, case_fn, s)] = s
+            pending = set(futures)
+            while pending:
+                prog.running = min(len(pending), capacity) if capacity else sum(f.running() for f in pending)
+                prog.show()
+                finished, pending = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    spec = futures[fut]
+                    try:
+                        row, summary, _ = fut.result()
+                    except Exception as exc:  # noqa: BLE001 - the executor failed, not the case
+                        row = error_row(spec, exc)
+                        row["error"] = "executor: " + row["error"] + " (not stored; a restart runs it again)"
+                    else:
+                        try:
+                            atomic_write_text(case_path(out_dir, spec.case_id), _case_json(spec, row, summary))
+                        except (TypeError, ValueError) as exc:  # row or summary not serialisable
+                            row = error_row(spec, exc)
+                            atomic_write_text(case_path(out_dir, spec.case_id), _case_json(spec, row, None))
+                    rows[spec.case_id] = row
+                    prog.done += 1
+                    prog.failed += bool(row.get("error"))
+            prog.running = 0
+            prog.show(force=True)
+        except BaseException:
+            prog.close()
+            for fut in futures:
+                fut.cancel()
+            if own_executor:
+                _shutdown(executor, client, abort=True)
+            raise
+        if own_executor:
+            _shutdown(executor, client, abort=False)
+    prog.close()
+
+    all_rows: list[dict[str, Any]] = []
+    by_study: dict[str, list[dict[str, Any]]] = {}
+    seen: set[tuple[str, str]] = set()
+    for s in specs:
+        if (s.study, s.case_id) in seen:
+            continue
+        seen.add((s.study, s.case_id))
+        by_study.setdefault(s.study, []).append({**rows[s.case_id], "study": s.study})
+    for study, srows in by_study.items():
+        atomic_write_text(out_dir / f"{study}.csv", rows_to_csv(srows))
+        all_rows.extend(sort_rows(srows))
+    return all_rows
