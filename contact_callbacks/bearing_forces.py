@@ -36,11 +36,12 @@ _hertz_energy = laws.hertz_elastic_energy
 _reg_sign = laws.regularised_sign
 _traction = laws.traction_coefficient
 _pocket = laws.pocket_force
+_arc_pocket = laws.conformal_pocket_force
 _short = laws.short_bearing_forces
 _petroff = laws.petroff_torque
 _drag = laws.churning_drag
 _flat_gap = pocket_geometry.flat_wall_gap
-_arc = pocket_geometry.arc_wall
+_arc_film = pocket_geometry.arc_wall_film
 
 # accumulator coordinates (energies, J)
 ACC_DRIVE, ACC_POCKET, ACC_RACE_IN, ACC_RACE_OUT, ACC_CHURN, ACC_GUIDE = range(6)
@@ -335,6 +336,10 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         p_pk = 0.0
         nwall = 4 if v_shape else 2
         for iw in range(nwall):
+            span_p = 0.0  # arc film: extents along +t / -t, gap slope and curvature
+            span_m = 0.0
+            slope = 0.0
+            curv = 0.0
             if v_shape:
                 n_t = wall_nt[iw]
                 n_r = wall_nr[iw]
@@ -342,7 +347,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
                 slot = iw
             else:
                 side = 1.0 if iw == 0 else -1.0
-                gap, n_t, n_r = _arc(st, sr, side, r, sigma, lim_out, lim_in)
+                gap, n_t, n_r, span_p, span_m, slope, curv = _arc_film(st, sr, side, r, sigma, lim_out, lim_in)
                 slot = 2 * iw
             gap_min = min(gap_min, gap)
             nx = n_t * etx + n_r * erx
@@ -362,7 +367,11 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
             gap_rate = -(dvx * nx + dvy * ny)
             u_sl = dvx * tx + dvy * ty
             u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty
-            f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, r, l, mu_n, kcou, vreg)
+            if v_shape:  # flat wall: Martin / Couette with R = r, unbounded plane
+                f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, r, l, mu_n, kcou, vreg)
+            else:  # concave arc: conformal film over the arc's extent
+                f_n, f_t, f_c = _arc_pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, curv, slope, span_p,
+                                            span_m, l, mu_n, kcou, vreg)
             fel = _hertz_el(dcl - gap, Kp)
             gx = -f_n * nx - f_t * tx
             gy = -f_n * ny - f_t * ty

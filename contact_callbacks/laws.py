@@ -69,6 +69,246 @@ def couette_shear(viscosity, length, radius, gap, u_slide, coefficient):
     return coefficient * viscosity * length * u_slide * np.sqrt(2.0 * radius / gap)
 
 
+# ----------------------------------------------------------------- conformal (arc) film
+# The film of a roller in a concave wall (arc pocket), docs/model.md §4.4.  About the
+# minimum-film point the gap along the wall is h(x) = h + g x + c x^2 on each side, over the
+# wall's finite extent x in [0, L+] (along +t) and [0, L-] (along -t): c = 1/(2 R_eq) with the
+# conformal equivalent radius, g the gap slope where the film ends at an edge of the wall
+# (g = 0 with the minimum inside the span).  Reynolds' equation (infinitely long, rigid,
+# isoviscous, inlet flooded at the wall's edge, Swift-Stieber outlet) and the Couette integral
+# are solved in closed form; a flat unbounded wall (c = 1/(2r), g = 0, L -> infinity) gives
+# Martin's law and the Couette law above.
+REYNOLDS_NEWTON_STEPS = 1  # Newton steps for the Reynolds outlet from a 9e-5 rad start (§4.4)
+# start theta_e / (-theta_in) = polynomial in theta_in^2 (least-squares fit, |error| < 9e-5 rad)
+_OUTLET_FIT = (-3.09356628e-04, 4.83193712e-03, -5.39022381e-03, -9.96407936e-02, 4.99984112e-01)
+_FILM_SCALE_MIN = 1.0e-60  # 1/m; floor of 1/b (uniform film, R_eq -> infinity): no 0/0, no denormals
+_Z_SERIES = 0.03  # |z| below which T, U, V are summed as Taylor series (terms to z^10)
+_T_SERIES = tuple(1.0 / (2 * k + 1) for k in range(10, -1, -1))  # highest power first
+_U_SERIES = tuple(1.0 / (2 * k + 3) for k in range(10, -1, -1))
+_V_SERIES = tuple(1.0 / (2 * k + 5) for k in range(10, -1, -1))
+_Z_REGULAR = 0.5  # |z| below which K2, K3, N2, N3 use the regular (U, V) form, not the reduction
+
+
+@register_jitable
+def _film_j2(th, s, c):
+    """Int_0^th cos^2 = th/2 + sin(th) cos(th)/2   (Int dX / H^2, X = tan th, H = 1 + X^2)."""
+    return 0.5 * th + 0.5 * s * c
+
+
+@register_jitable
+def _film_a(th, s, c):
+    """Int_0^th sin^2 cos^2 = (4 th - sin 4th)/32   (Int dX/H^2 - Int dX/H^3)."""
+    return (4.0 * th - 4.0 * s * c * (1.0 - 2.0 * s * s)) / 32.0
+
+
+@register_jitable
+def _reynolds_outlet(theta_in, j2_i, a_i):
+    """``reynolds_outlet`` with J2(theta_in), A(theta_in) given."""
+    tt = theta_in * theta_in
+    ratio = 0.0 * theta_in
+    for coef in _OUTLET_FIT:
+        ratio = ratio * tt + coef
+    t = -theta_in * ratio
+    for _ in range(REYNOLDS_NEWTON_STEPS):
+        s = np.sin(t)
+        c = np.cos(t)
+        d2 = _film_j2(t, s, c) - j2_i
+        g = _film_a(t, s, c) - a_i - s * s * d2
+        gp = -2.0 * s * c * d2
+        t = np.minimum(np.maximum(t - g / (gp - 1e-300), 0.0), 0.5 * np.pi)
+    return t
+
+
+@register_jitable
+def reynolds_outlet(theta_in):
+    """Reynolds (Swift-Stieber) outlet theta_e in [0, pi/2) of a parabolic film flooded from
+    theta_in in [-pi/2, 0] (theta = arctan(x/b)): p(theta_e) = p'(theta_e) = 0, the root of
+    G(t) = A(t) - A(t_i) - sin^2(t) [J2(t) - J2(t_i)] (G' = -sin 2t [J2(t) - J2(t_i)]).
+    Martin's outlet X_e = tan(theta_e) = 0.4751 for theta_in = -pi/2.  Newton
+    (REYNOLDS_NEWTON_STEPS) from a fitted start (error < 9e-5 rad): |error| < 1e-8 rad; the
+    load is stationary in the outlet position, so its error is ~1e-16."""
+    s_i = np.sin(theta_in)
+    c_i = np.cos(theta_in)
+    return _reynolds_outlet(theta_in, _film_j2(theta_in, s_i, c_i), _film_a(theta_in, s_i, c_i))
+
+
+@register_jitable
+def _martin_integral_sc(theta_in, s_i, c_i, theta_out):
+    """``_martin_integral`` with sin, cos of theta_in given."""
+    j2_i = _film_j2(theta_in, s_i, c_i)
+    a_i = _film_a(theta_in, s_i, c_i)
+    t_e = np.minimum(_reynolds_outlet(theta_in, j2_i, a_i), theta_out)
+    s_e = np.sin(t_e)
+    c_e = np.cos(t_e)
+    d2 = _film_j2(t_e, s_e, c_e) - j2_i
+    da = _film_a(t_e, s_e, c_e) - a_i
+    hm1 = da / (d2 - da + 1e-300)
+    ss_i = s_i * s_i
+    ss_e = s_e * s_e
+    return 0.5 * (ss_i - ss_e) * (0.5 * (1.0 + hm1) * (ss_i + ss_e) - hm1)
+
+
+@register_jitable
+def _martin_integral(theta_in, theta_out):
+    """Pi = W h / (12 eta |u1 + u2| R l) of the parabolic film h (1 + X^2) flooded at
+    theta_in <= 0, ending at the Reynolds outlet or at the wall's end theta_out >= 0,
+    whichever comes first (p = 0 there):  Pi = -Int X (H - H_m)/H^3 dX
+       = 1/2 (S_i - S_e) [H_m (S_i + S_e)/2 - (H_m - 1)],  S = sin^2(theta),
+    H_m - 1 = dA / dJ3 (H_m = h_m / h, p'(h_m) = 0, from p(theta_e) = 0), written without
+    the O(1) cancellations of the plain form."""
+    return _martin_integral_sc(theta_in, np.sin(theta_in), np.cos(theta_in), theta_out)
+
+
+# Martin's fully flooded film from Reynolds' equation: 12 Pi_inf = 2.4475; Martin's rounded
+# 4.9/2 = 2.45 (MARTIN_COEFFICIENT) is kept, so every finite film is scaled by 2.45/(12 Pi_inf)
+MARTIN_INTEGRAL_INF = float(_martin_integral(-0.5 * np.pi, 0.5 * np.pi))
+_LOAD_NORM = MARTIN_COEFFICIENT / (12.0 * MARTIN_INTEGRAL_INF)
+
+
+@register_jitable
+def martin_load_fraction(theta_in, theta_out):
+    """Load of the finite parabolic film as a fraction of Martin's fully flooded film
+    (1 for theta_in = -pi/2, theta_out >= arctan 0.4751; 0 for theta_in = 0)."""
+    return _martin_integral(theta_in, theta_out) / MARTIN_INTEGRAL_INF
+
+
+@register_jitable
+def _film_t_closed(z):
+    """T(z) = arctan(sqrt z)/sqrt z, arctanh(sqrt -z)/sqrt -z for z < 0, at |zc| >= _Z_SERIES
+    (zc = z moved out of (-_Z_SERIES, _Z_SERIES), so that no 0/0 occurs).  Returns (T, zc)."""
+    zc = np.copysign(np.maximum(np.abs(z), _Z_SERIES), z)
+    y = np.sqrt(np.abs(zc))
+    wp = 0.5 * (1.0 + np.sign(zc))
+    return (wp * np.arctan(y) + (1.0 - wp) * np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
+
+
+@register_jitable
+def _film_tuv(z):
+    """T(z) = arctan(sqrt z)/sqrt z (arctanh(sqrt -z)/sqrt -z for z < 0), U = (1 - T)/z,
+    V = (1/3 - U)/z: analytic in z > -1; Taylor series (to z^10) for |z| < 0.03, closed form
+    beyond (relative error < 1e-13)."""
+    ts = 0.0 * z
+    us = 0.0 * z
+    vs = 0.0 * z
+    for k in range(len(_T_SERIES)):
+        ts = ts * (-z) + _T_SERIES[k]
+        us = us * (-z) + _U_SERIES[k]
+        vs = vs * (-z) + _V_SERIES[k]
+    tc, zc = _film_t_closed(z)
+    uc = (1.0 - tc) / zc
+    vc = (1.0 / 3.0 - uc) / zc
+    ws = 0.5 * (1.0 - np.sign(np.abs(z) - _Z_SERIES))
+    return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
+
+
+@register_jitable
+def _film_integrals(beta, gamma):
+    """K_n = Int_0^1 dxi / Q^n (n = 1, 2, 3) and N_n = Int_0^1 xi dxi / Q^n (n = 2, 3) of
+    Q = 1 + beta xi + gamma xi^2 (beta >= 0, Q > 0 on [0, 1]).  With P = 2 + beta,
+    Q1 = 1 + beta + gamma, D = 4 gamma - beta^2, z = D / P^2:  K1 = 2 T(z) / P, and from the
+    reduction n D K_{n+1} = [(2 gamma xi + beta)/Q^n]_0^1 + 2 (2n - 1) gamma K_n,
+    n D N_{n+1} = 2 - (beta + 2)/Q1^n - (2n - 1) beta K_n; near D = 0 the same integrals in
+    the regular form (T = 1 - z U, U = 1/3 - z V):
+      K2 = (2 + beta + gamma)/(Q1 P) - 4 gamma U / P^3,      K3 = R3 + 12 gamma^2 V / P^5,
+      N2 = 1/(P Q1) + 2 beta U / P^3,                        N3 = R4 - 6 beta gamma V / P^5."""
+    bb = beta * beta
+    p = 2.0 + beta
+    q1 = 1.0 + beta + gamma
+    d = 4.0 * gamma - bb
+    p2 = p * p
+    p3 = p2 * p
+    p5 = p3 * p2
+    t, u, v = _film_tuv(d / p2)
+    k1 = 2.0 * t / p
+    # regular form
+    den = 2.0 * p3 * q1 * q1
+    gg = gamma * gamma
+    r3 = (bb * bb + 2.0 * bb * beta * gamma + 8.0 * bb * beta + bb * gg + 12.0 * bb * gamma + 24.0 * bb
+          + 2.0 * beta * gg + 24.0 * beta * gamma + 32.0 * beta - 2.0 * gg * gamma + 2.0 * gg
+          + 16.0 * gamma + 16.0) / den
+    r4 = (bb * beta + 2.0 * bb * gamma + 6.0 * bb + beta * gg + 5.0 * beta * gamma + 12.0 * beta
+          + 4.0 * gamma + 8.0) / den
+    k2_r = (2.0 + beta + gamma) / (q1 * p) - 4.0 * gamma * u / p3
+    k3_r = r3 + 12.0 * gg * v / p5
+    n2_r = 1.0 / (p * q1) + 2.0 * beta * u / p3
+    n3_r = r4 - 6.0 * beta * gamma * v / p5
+    # reduction (|z| >= 0.5; evaluated at a safe D elsewhere and discarded)
+    ds = np.copysign(np.maximum(np.abs(d), _Z_REGULAR * p2), d)
+    k2_s = ((2.0 * gamma + beta) / q1 - beta + 2.0 * gamma * k1) / ds
+    k3_s = ((2.0 * gamma + beta) / (q1 * q1) - beta + 6.0 * gamma * k2_s) / (2.0 * ds)
+    n2_s = (2.0 - p / q1 - beta * k1) / ds
+    n3_s = (2.0 - p / (q1 * q1) - 3.0 * beta * k2_s) / (2.0 * ds)
+    w = 0.5 * (1.0 - np.sign(np.abs(d) - _Z_REGULAR * p2))
+    return (k1, w * k2_r + (1.0 - w) * k2_s, w * k3_r + (1.0 - w) * k3_s,
+            w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
+
+
+@register_jitable
+def _conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus):
+    """Load W / (eta |u1 + u2| l) and shear integral Int dx / h of the conformal film.
+
+    Inside the span (both extents > 0, g = 0) the parabola h + c x^2, c = curvature / 2 >= 0,
+    b = sqrt(h / c): Reynolds with the outlet at the Swift-Stieber point or the wall's end,
+      W / (eta |u1 + u2| l) = 2.45 R_eq / h * martin_load_fraction(-arctan(L_in/b), arctan(L_out/b)),
+      Int dx / h = b / h [arctan(L+/b) + arctan(L-/b)].
+    At the wall's end (one extent 0: the edge case, E = 1) the film h + g x + c x^2 over the
+    other side, L_e = max(L+, L-): Int dx / h = (L_e/h) K1, and, entrained towards the end
+    (L_in = L_e; p = 0 at both ends of the convergent film), W/(eta |u1+u2| l)
+    = 6 (L_e/h)^2 (N2 - H_m N3), H_m = K2/K3, scaled by 2.45/(12 Pi_inf) like the parabola
+    (``_film_integrals``); entrained away from it (L_in = 0) the film is divergent: W = 0.  For
+    g = 0 both forms coincide (to round-off), so the law is continuous at the span limit."""
+    c = 0.5 * curvature
+    q = np.maximum(np.sqrt(np.maximum(c, 0.0) / gap), _FILM_SCALE_MIN)  # 1/b
+    w = 0.5 * (1.0 + np.sign(u_sum))  # 1: entrained along +t, inlet on the -t side
+    l_in = w * span_minus + (1.0 - w) * span_plus
+    x_in = np.minimum(q * l_in, 1e150)
+    th_p = np.arctan(q * span_plus)
+    th_m = np.arctan(q * span_minus)
+    th_in = -(w * th_m + (1.0 - w) * th_p)
+    th_out = w * th_p + (1.0 - w) * th_m
+    ci = 1.0 / np.sqrt(1.0 + x_in * x_in)
+    # R_eq / h = 1 / (2 q^2 h^2)
+    load_in = (MARTIN_COEFFICIENT * _martin_integral_sc(th_in, -x_in * ci, ci, th_out) / MARTIN_INTEGRAL_INF
+               / (2.0 * q * q * gap * gap))
+    shear_in = (th_p + th_m) / (q * gap)
+    # edge case
+    l_e = np.maximum(span_plus, span_minus)
+    edge = 1.0 - np.sign(np.minimum(span_plus, span_minus))
+    beta = slope * l_e / gap
+    gamma = np.maximum(c * l_e * l_e / gap, -(1.0 + beta) * (1.0 - 1e-9))  # keeps Q(1) > 0
+    k1, k2, k3, n2, n3 = _film_integrals(beta, gamma)
+    lh = l_e / gap
+    load_e = l_in / l_e * _LOAD_NORM * 6.0 * lh * lh * (n2 - k2 / k3 * n3)
+    shear_e = lh * k1
+    return (np.maximum((1.0 - edge) * load_in + edge * load_e, 0.0),
+            (1.0 - edge) * shear_in + edge * shear_e)
+
+
+@register_jitable
+def conformal_film_load(viscosity, u_sum, length, gap, curvature, slope, span_plus, span_minus):
+    """Hydrodynamic load of the conformal film over the wall's finite extent (docs/model.md §4.4):
+    W = 2.45 eta |u1 + u2| l R_eq / h * f with the fraction f of Martin's fully flooded film
+    (``_conformal_film``).  curvature = 1/R_eq (the gap's second derivative along the wall),
+    slope = g >= 0 where the film ends at the wall's edge (0 inside the span), span_plus /
+    span_minus (finite) the wall's extent along +t / -t from the minimum film; u_sum > 0
+    entrains along +t, the inlet is then on the -t side.  A flat wall (curvature 1/r, g = 0,
+    spans -> infinity) gives ``martin_load``."""
+    load, _ = _conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus)
+    return viscosity * np.abs(u_sum) * length * load
+
+
+@register_jitable
+def conformal_couette_shear(viscosity, length, gap, curvature, slope, span_plus, span_minus, u_slide,
+                            coefficient):
+    """Couette shear of the conformal film over the wall's finite extent (docs/model.md §4.4):
+    F = (k/pi) eta l du Int dx / (h + g x + x^2 / (2 R_eq)) over both extents,
+    k = ``coefficient`` (pi: fully flooded).  Parabola (g = 0): each side is
+    sqrt(2 R_eq / h) arctan(L / b); a flat unbounded wall gives ``couette_shear``; a uniform
+    film (R_eq -> infinity, g = 0): (k/pi) eta l du (L+ + L-) / h."""
+    _, integral = _conformal_film(1.0, gap, curvature, slope, span_plus, span_minus)
+    return coefficient / np.pi * viscosity * length * u_slide * integral
+
+
 @register_jitable
 def pocket_force(gap, gap_rate, u_sum, u_slide, threshold, stiffness, damping, viscosity,
                  radius, length, boundary_friction, couette_coefficient, v_reg):
@@ -127,3 +367,22 @@ def churning_drag(vx, vy, mixture_density, drag_coefficient, diameter, length):
     s = np.sqrt(vx * vx + vy * vy)
     k = -0.5 * mixture_density * drag_coefficient * diameter * length * s
     return k * vx, k * vy
+
+
+@register_jitable
+def conformal_pocket_force(gap, gap_rate, u_sum, u_slide, threshold, stiffness, damping, viscosity,
+                           curvature, slope, span_plus, span_minus, length, boundary_friction,
+                           couette_coefficient, v_reg):
+    """Roller-pocket law of a concave (arc) wall, docs/model.md §4.4: ``pocket_force`` with
+    the conformal film over the wall's finite extent (``conformal_film_load``,
+    ``conformal_couette_shear``) in place of the cylinder-on-plane film, evaluated at
+    max(gap, threshold).  curvature, slope, span_plus, span_minus describe the film
+    (``pocket_geometry.arc_wall_film``).
+    Returns (normal force >= 0, tangential force signed like u_slide, asperity part F_c)."""
+    f_c = hertz_lee_wang(threshold - gap, -gap_rate, stiffness, damping)
+    h_eff = np.maximum(gap, threshold)
+    load, shear = _conformal_film(u_sum, h_eff, curvature, slope, span_plus, span_minus)
+    f_n = f_c + viscosity * np.abs(u_sum) * length * load
+    f_t = (couette_coefficient / np.pi * viscosity * length * u_slide * shear
+           + boundary_friction * f_c * regularised_sign(u_slide, v_reg))
+    return f_n, f_t, f_c

@@ -17,7 +17,8 @@ pocket centre, so a centred roller has the gap sigma to all four.
 Arc pocket (the paper's "ordinary" pocket): on each side a circular arc of radius
 r + sigma about the pocket centre, existing only across the cage ring's radial extent
 (angles -lim_in .. +lim_out from the circumferential axis); beyond it the roller meets the
-arc's edge.  The closest point of the clipped arc gives gap and normal in one formula.
+arc's edge.  The closest point of the clipped arc gives gap and normal in one formula,
+and its distances along the arc to the two ends bound the conformal film (docs/model.md §4.4).
 """
 
 from __future__ import annotations
@@ -48,14 +49,9 @@ def flat_wall_gap(s_t, s_r, n_t, n_r, clearance):
 
 
 @register_jitable
-def arc_wall(s_t, s_r, side, radius, clearance, lim_out, lim_in):
-    """Gap and normal to one arc wall of the ordinary pocket (side = +1 leading, -1 trailing).
-
-    The arc has radius R = radius + clearance about the pocket centre and spans the angles
-    [-lim_in, +lim_out] from the side's circumferential axis.  With E the point of the arc
-    closest to the roller centre (the clipped direction of s), gap = |E - s| - radius and
-    n = (E - s) / |E - s|; inside the span this is gap = sigma - |s|, n = s / |s|.
-    Returns (gap, n_t, n_r)."""
+def _arc_closest(s_t, s_r, side, radius, clearance, lim_out, lim_in):
+    """Gap and normal to the arc point E closest to the roller centre, the clipped angle of E
+    and the angle between E and the direction of s (0 inside the span)."""
     big_r = radius + clearance
     # "+ 0.0" turns -0.0 (side = -1, s_t = 0) into +0.0, else arctan2(0, -0) = pi; the angle
     # is wrapped into [mid - pi, mid + pi) about the span's middle so that clipping picks the
@@ -69,7 +65,62 @@ def arc_wall(s_t, s_r, side, radius, clearance, lim_out, lim_in):
     dt = e_t - s_t
     dr = e_r - s_r
     dist = np.sqrt(dt * dt + dr * dr)
-    return dist - radius, dt / dist, dr / dist
+    return dist - radius, dt / dist, dr / dist, ang_c, np.abs(ang - ang_c)
+
+
+@register_jitable
+def arc_wall(s_t, s_r, side, radius, clearance, lim_out, lim_in):
+    """Gap and normal to one arc wall of the ordinary pocket (side = +1 leading, -1 trailing).
+
+    The arc has radius R = radius + clearance about the pocket centre and spans the angles
+    [-lim_in, +lim_out] from the side's circumferential axis.  With E the point of the arc
+    closest to the roller centre (the clipped direction of s), gap = |E - s| - radius and
+    n = (E - s) / |E - s|; inside the span this is gap = sigma - |s|, n = s / |s|.
+    Returns (gap, n_t, n_r)."""
+    gap, n_t, n_r, _, _ = _arc_closest(s_t, s_r, side, radius, clearance, lim_out, lim_in)
+    return gap, n_t, n_r
+
+
+@register_jitable
+def arc_film_shape(ecc, beyond, radius, arc_radius):
+    """Slope g and second derivative h'' (= 1/R_eq) of the film gap along the arc, at its
+    minimum point E, for a roller of radius r whose centre is at ecc = |s| from the arc's centre
+    in a direction ``beyond`` (rad) outside the arc's end (0: inside the span).
+
+    The gap along the arc's normal at the angle psi from s is h = R_a - e cos psi
+    - sqrt(r^2 - e^2 sin^2 psi); with x the arc length from E into the arc, psi = beyond + x/R_a:
+      g   = e sin D (1 + e cos D / rho) / R_a,
+      h'' = [e cos D + e^2 cos 2D / rho + e^4 sin^2 D cos^2 D / rho^3] / R_a^2,
+      rho = sqrt(r^2 - e^2 sin^2 D).
+    Inside the span (D = 0): g = 0, 1/R_eq = e (r + e) / (r R_a^2), e = sigma - h: at contact
+    (e = sigma) the conformal 1/r - 1/R_a = sigma / (r R_a); centred (e = 0) a uniform film;
+    for a flat wall (R_a -> infinity, e = R_a - r - h) 1/r."""
+    sd = np.sin(beyond)
+    cd = np.cos(beyond)
+    rho = np.sqrt(np.maximum(radius * radius - ecc * ecc * sd * sd, 1e-30))
+    slope = ecc * sd * (1.0 + ecc * cd / rho) / arc_radius
+    curv = (ecc * cd + ecc * ecc * (cd * cd - sd * sd) / rho
+            + ecc**4 * sd * sd * cd * cd / rho**3) / (arc_radius * arc_radius)
+    return slope, curv
+
+
+@register_jitable
+def arc_wall_film(s_t, s_r, side, radius, clearance, lim_out, lim_in):
+    """``arc_wall`` plus the shape and extent of the film on the arc (docs/model.md §3.2, §4.4).
+
+    span_plus / span_minus: arc length from the minimum-film point E to the arc's ends along
+    the contact tangent t = e_z x n and along -t (for the leading arc, side +1, +t runs towards
+    the inner end, for the trailing arc towards the outer end); beyond the span E is an end
+    point and one extent is 0.  slope, curvature: ``arc_film_shape`` (gap h + g x + h'' x^2/2
+    along the arc from E).  Returns (gap, n_t, n_r, span_plus, span_minus, slope, curvature)."""
+    gap, n_t, n_r, ang_c, beyond = _arc_closest(s_t, s_r, side, radius, clearance, lim_out, lim_in)
+    big_r = radius + clearance
+    to_inner = big_r * (ang_c + lim_in)
+    to_outer = big_r * (lim_out - ang_c)
+    w = 0.5 * (1.0 + side)  # 1 leading, 0 trailing (exact for side = +-1)
+    slope, curv = arc_film_shape(np.sqrt(s_t * s_t + s_r * s_r), beyond, radius, big_r)
+    return (gap, n_t, n_r, w * to_inner + (1.0 - w) * to_outer, w * to_outer + (1.0 - w) * to_inner,
+            slope, curv)
 
 
 def v_pocket_gaps(s_t, s_r, alpha, beta, clearance):

@@ -71,11 +71,12 @@ _hertz_energy = laws.hertz_elastic_energy
 _sign = laws.regularised_sign
 _traction = laws.traction_coefficient
 _pocket = laws.pocket_force
+_arc_pocket = laws.conformal_pocket_force
 _short = laws.short_bearing_forces
 _petroff = laws.petroff_torque
 _drag = laws.churning_drag
 _flat_gap = pocket_geometry.flat_wall_gap
-_arc = pocket_geometry.arc_wall
+_arc_film = pocket_geometry.arc_wall_film
 
 # energy accumulators, in the order of models.exudyn_model (contact_callbacks.bearing_forces.ACC_NAMES)
 ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
@@ -309,6 +310,10 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         gmin = 1.0
         p_pk = 0.0
         for iw in range(nwall):
+            ext_p = 0.0  # arc film: extents along +k / -k, gap slope and curvature
+            ext_m = 0.0
+            g_film = 0.0
+            c_film = 0.0
             if v_shape:
                 if iw == 0:
                     m_t, m_r = na, ra
@@ -322,7 +327,8 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
                 col = iw
             else:
                 side = 1.0 - 2.0 * iw
-                gap, m_t, m_r = _arc(s_t, s_r, side, r, par[Q_SIG], par[Q_LIMO], par[Q_LIMI])
+                gap, m_t, m_r, ext_p, ext_m, g_film, c_film = _arc_film(s_t, s_r, side, r, par[Q_SIG],
+                                                                        par[Q_LIMO], par[Q_LIMI])
                 col = 2 * iw
             gmin = min(gmin, gap)
             # pocket-frame tangent k = e_z x m:  (k_t, k_r) = (m_r, -m_t)... in (x', y') = (r, t)
@@ -333,8 +339,13 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
             rel_t = sd_r * k_r + sd_t * k_t
             u_sl = rel_t + (wr - wc) * r  # roller surface relative to the wall surface
             u_sum = (wr - wc) * r - rel_t  # both surfaces relative to the contact point
-            f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA], r,
-                                    par[Q_L], par[Q_MUN], par[Q_KCOU], par[Q_VREG])
+            if v_shape:
+                f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA], r,
+                                        par[Q_L], par[Q_MUN], par[Q_KCOU], par[Q_VREG])
+            else:  # conformal film over the arc's extent
+                f_n, f_t, f_c = _arc_pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA],
+                                            c_film, g_film, ext_p, ext_m, par[Q_L], par[Q_MUN],
+                                            par[Q_KCOU], par[Q_VREG])
             # force on the roller, pocket frame (r, t) -> global
             fr_ = -f_n * m_r - f_t * k_r
             ft_ = -f_n * m_t - f_t * k_t

@@ -172,6 +172,9 @@ class Pocket:
     boundary_friction: float = 0.16  # mu_n of eq. (3), given by the paper
     # Couette shear coefficient of the pocket film: F_t = k eta l du sqrt(2 r / h).
     # k = pi is the fully flooded film (docs/model.md §4); the paper's eq. (5) reads as k = 2.
+    # The arc pocket's conformal film over the finite arc (§4.4) is scaled by k / pi; its
+    # equivalent radius, gap slope and extent follow from r, sigma and the cage ring (no
+    # parameter of their own).
     couette_coefficient: float = math.pi
 
     def __post_init__(self) -> None:

@@ -132,6 +132,36 @@ def test_a_perturbed_law_is_detected(case, perturb, key):
     assert r["trajectory_max_rel_diff"]["roller_speeds"] > SPEED_TOL
 
 
+@pytest.mark.parametrize("rho_um, ang_deg, side", [(145.0, 10.0, 1.0), (120.0, -25.0, -1.0), (151.0, 0.0, 1.0),
+                                                    (159.0, 50.0, 1.0), (163.5, -60.0, -1.0), (180.0, 120.0, 1.0)])
+def test_arc_wall_forces_agree_at_a_state(rho_um, ang_deg, side):
+    """Both engines evaluate the conformal arc film the same way at one state, in each regime:
+    minimum inside the span (film over both sides of it), asperity contact, roller beyond the
+    span (edge film on the arc, gap ~5 um), far arc.  (Pocket 0's offset s is set by moving
+    roller 1; its raceway contacts are then far off, but only the pocket walls are compared.)"""
+    from contact_callbacks import bearing_forces as bf
+
+    p = _params("arc")
+    ode = OdeBearing(p, step=STEP, speed_fraction=FRACTION)
+    q, v = ode.q0.copy(), ode.v0.copy()
+    ic = 3 * (Z + 1)
+    th = q[ic + 2]  # pocket 0 (roller 1)
+    e_r = np.array([np.cos(th), np.sin(th)])
+    e_t = np.array([-np.sin(th), np.cos(th)])
+    ang = np.radians(ang_deg)
+    s = rho_um * 1e-6 * (side * np.cos(ang) * e_t + np.sin(ang) * e_r)
+    q[3:5] = q[ic:ic + 2] + 0.5 * ode.derived.pitch_diameter_m * e_r + s
+    _, rec_o, _ = ode.evaluate(np.concatenate([q, v, np.zeros(len(ACC_NAMES))]))
+    F = np.zeros(len(q) + bf.N_ACC)
+    rec_k = np.zeros((Z, bf.N_REC))
+    grec = np.zeros(bf.N_GREC)
+    bf.bearing_forces(0.0, np.concatenate([q, np.zeros(bf.N_ACC)]), np.concatenate([v, np.zeros(bf.N_ACC)]),
+                      bf.pack_parameters(p, ode.derived), F, rec_k, grec, np.zeros(4), True)
+    cols = [bf.R_FN_WALL, bf.R_FN_WALL + 2, bf.R_FT_WALL, bf.R_FT_WALL + 2, bf.R_U_WALL, bf.R_U_WALL + 2, bf.R_P_POCKET]
+    np.testing.assert_allclose(rec_o[0, cols], rec_k[0, cols], rtol=1e-10, atol=1e-12)
+    assert np.max(np.abs(rec_k[0, cols[:2]])) > 0.0
+
+
 def test_divergence_names_time_body_and_contact():
     p = _params("v")
     ode = OdeBearing(p, speed_fraction=FRACTION)

@@ -196,7 +196,8 @@ def test_run_case_writes_outputs(tmp_path):
         assert key in s
     for comp in ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide", "total"):
         assert comp in s["power_loss_W"] and comp in s["dissipated_power_W"]
-    assert s["steps"] == 2000
+    assert s["steps"] == round(0.002 / s["step_s"])
+    assert s["start"]["kind"] == "balanced" and s["start"]["iterations"]
     assert len(s["roller_mean_force_N"]["inner"]) == 8
     for name in ("pocket_power.png", "speeds.png", "pocket_forces.png", "timeseries.npz", "timeseries.csv"):
         assert (out / name).is_file()

@@ -339,6 +339,247 @@ class TestPocketForce:
                 assert out[k][i] == pytest.approx(ref[k], rel=1e-14, abs=0)
 
 
+# --------------------------------------------------------------------------- conformal (arc) film
+# A roller in the arc pocket: film h(x) = h + g x + c x^2 on each side of the minimum, over the
+# arc's finite extent (docs/model.md §4.4).  References: Reynolds' equation integrated here with
+# quad (pressure, outlet, load) and the Couette integral by quad, independently of the closed forms.
+R_ARC = R_ROLLER + 0.15e-3
+SPAN = R_ARC * (math.asin(2.23 / 5.15) + math.asin(2.77 / 5.15))  # 5.23 mm, the default arc
+C_CONTACT = 1.0 / R_ROLLER - 1.0 / R_ARC  # 1/R_eq at contact: R_eq = r (r + sigma) / sigma
+KW = dict(epsabs=0.0, epsrel=1e-11, limit=400)
+
+
+def _reynolds_load_quad(h, g, c, x_a, x_b):
+    """W / (eta (u1 + u2) l) of the film h(x) = h + g |x| + c x^2 on [x_a, x_b] (x_a <= 0 <= x_b,
+    g only where the film is one-sided), entrained along +x, flooded (p = 0) at x_a, with the
+    Swift-Stieber outlet (p = p' = 0) or p = 0 at x_b, whichever comes first:
+        dp/dx = 6 eta (u1 + u2) (h - h_m) / h^3,  W = Int p dx  (nested quadrature)."""
+    def film(x):
+        return h + g * abs(x) + c * x * x
+
+    def pend(xe, hm):
+        return quad(lambda x: (film(x) - hm) / film(x) ** 3, x_a, xe, **KW)[0]
+
+    x_min = min(max(0.0, x_a), x_b)
+    if x_min <= x_a:  # minimum at the inlet: divergent film, cavitated at once
+        return 0.0, None
+    x_hi = x_b
+    if x_b > x_min and pend(x_b, film(x_b)) < 0.0:  # Reynolds outlet inside the film
+        x_hi = brentq(lambda xe: pend(xe, film(xe)), x_min + 1e-15, x_b, xtol=1e-16, rtol=1e-14)
+        hm = film(x_hi)
+    else:  # p = 0 at the end of the wall
+        hm = (quad(lambda x: film(x) ** -2, x_a, x_b, **KW)[0] / quad(lambda x: film(x) ** -3, x_a, x_b, **KW)[0])
+
+    def p(x):
+        return 6.0 * quad(lambda s: (film(s) - hm) / film(s) ** 3, x_a, x, **KW)[0]
+
+    return quad(p, x_a, x_hi, **KW)[0], (p, x_hi)
+
+
+def _conformal(gap, curvature, slope, span_plus, span_minus, u_sum=4.0, u_slide=1.5):
+    return (laws.conformal_film_load(ETA, u_sum, L_ROLLER, gap, curvature, slope, span_plus, span_minus),
+            laws.conformal_couette_shear(ETA, L_ROLLER, gap, curvature, slope, span_plus, span_minus,
+                                         u_slide, math.pi))
+
+
+class TestConformalFilm:
+    def test_martin_integral_is_the_reynolds_solution(self):
+        # 12 Pi_inf = W h / (eta (u1+u2) R l) of the fully flooded rigid cylinder (Martin 2.4475;
+        # MARTIN_COEFFICIENT = 2.45 is Martin's rounded 4.9 / 2)
+        assert 12.0 * laws.MARTIN_INTEGRAL_INF == pytest.approx(_martin_reynolds_load_factor(), rel=1e-9)
+        assert laws.martin_load_fraction(-math.pi / 2, math.pi / 2) == pytest.approx(1.0, abs=1e-15)
+        assert math.tan(laws.reynolds_outlet(-math.pi / 2)) == pytest.approx(0.4751, abs=1e-4)
+
+    @pytest.mark.parametrize("theta_in", [-1.5707, -1.3, -1.0, -0.6, -0.2, -0.02])
+    def test_reynolds_outlet_root(self, theta_in):
+        # p(theta_e) = 0 with h_m = h(theta_e): Int_{X_i}^{X_e} (H - H_e) / H^3 dX = 0
+        xi = math.tan(theta_in)
+        xe = math.tan(laws.reynolds_outlet(theta_in))
+        he = 1.0 + xe * xe
+        res = quad(lambda x: (1 + x * x - he) / (1 + x * x) ** 3, xi, xe, **KW)[0]
+        scale = quad(lambda x: 1.0 / (1 + x * x) ** 2, xi, xe, **KW)[0]
+        # one Newton step from a fitted start: |theta error| ~1e-8, the load is stationary in it
+        assert abs(res) < 1e-7 * scale
+        assert 0.0 < xe < 0.4752
+
+    @pytest.mark.parametrize("gap", [2.5e-6, 1e-5, 4e-5, 1.2e-4])
+    @pytest.mark.parametrize("l_in, l_out", [(2.6e-3, 2.6e-3), (4.1e-3, 1.1e-3), (0.8e-3, 4.4e-3), (5.0e-3, 0.2e-3),
+                                             (0.3e-3, 4.9e-3), (5.23e-3, 1e-5)])
+    def test_inside_span_equals_reynolds_quadrature(self, gap, l_in, l_out):
+        curvature = C_CONTACT * (1.0 - gap / 0.15e-3)  # any curvature; the default arc's at this gap
+        c = 0.5 * curvature
+        w_ref, _ = _reynolds_load_quad(gap, 0.0, c, -l_in, l_out)
+        couette_ref = quad(lambda x: 1.0 / (gap + c * x * x), -l_in, l_out, **KW)[0]
+        # u_sum > 0 entrains along +t: the inlet is the -t side (span_minus)
+        w, f = _conformal(gap, curvature, 0.0, l_out, l_in, u_sum=4.0, u_slide=1.5)
+        norm = laws.MARTIN_COEFFICIENT / (12.0 * laws.MARTIN_INTEGRAL_INF)  # 2.45 / 2.4475
+        assert w == pytest.approx(norm * w_ref * ETA * 4.0 * L_ROLLER, rel=1e-8)
+        assert f == pytest.approx(ETA * L_ROLLER * 1.5 * couette_ref, rel=1e-10)
+        # reversed entrainment: the inlet is the +t side; shear unchanged, odd in u_slide
+        w_rev, f_rev = _conformal(gap, curvature, 0.0, l_in, l_out, u_sum=-4.0, u_slide=-1.5)
+        assert w_rev == pytest.approx(w, rel=1e-12) and f_rev == pytest.approx(-f, rel=1e-12)
+
+    def test_truncated_outlet_pressure_stays_positive(self):
+        # a short outlet side ends the film before the Swift-Stieber point: p = 0 at the wall's
+        # end, and the pressure does not go negative (no cavitation inside the film)
+        gap, c = 1e-5, 0.5 * C_CONTACT
+        w_ref, (p, x_hi) = _reynolds_load_quad(gap, 0.0, c, -4e-3, 0.2e-3)
+        assert x_hi == 0.2e-3
+        xs = np.linspace(-4e-3, 0.2e-3, 401)
+        assert min(p(x) for x in xs) > -1e-9 * max(p(x) for x in xs)
+
+    @pytest.mark.parametrize("gap, slope, curvature", [(2.5e-6, 0.01, 7.0), (1e-5, 0.035, 6.7), (3e-5, 0.003, 5.5),
+                                                       (3e-4, 0.0255, -2.7), (1e-5, 0.0, 5.8)])
+    def test_edge_film_equals_reynolds_quadrature(self, gap, slope, curvature):
+        # roller beyond the span: the minimum is the arc's end, the film h + g x + c x^2 lies on
+        # one side (the whole arc, SPAN); span_minus = 0 here
+        c = 0.5 * curvature
+        couette_ref = quad(lambda x: 1.0 / (gap + slope * x + c * x * x), 0.0, SPAN, **KW)[0]
+        # entrained towards the end (u_sum < 0 along +t: the inlet is the +t side, the arc)
+        w_ref, _ = _reynolds_load_quad(gap, slope, c, -SPAN, 0.0)
+        w, f = _conformal(gap, curvature, slope, SPAN, 0.0, u_sum=-4.0, u_slide=1.5)
+        norm = laws.MARTIN_COEFFICIENT / (12.0 * laws.MARTIN_INTEGRAL_INF)
+        if curvature > 0:  # convergent all the way: the truncated film is the Reynolds solution
+            assert w == pytest.approx(norm * w_ref * ETA * 4.0 * L_ROLLER, rel=1e-8)
+        else:  # far arc (concave film): p = 0 at both ends, the law keeps the uncavitated film
+            hm_num = quad(lambda x: (gap + slope * x + c * x * x) ** -2, 0, SPAN, **KW)[0]
+            hm = hm_num / quad(lambda x: (gap + slope * x + c * x * x) ** -3, 0, SPAN, **KW)[0]
+            w_trunc = 6.0 * quad(lambda x: x * (gap + slope * x + c * x * x - hm) / (gap + slope * x + c * x * x) ** 3,
+                                 0.0, SPAN, **KW)[0]
+            assert w == pytest.approx(norm * max(w_trunc, 0.0) * ETA * 4.0 * L_ROLLER, rel=1e-8, abs=1e-12)
+        assert f == pytest.approx(ETA * L_ROLLER * 1.5 * couette_ref, rel=1e-10)
+        # entrained away from the end: divergent film, no load; the shear does not care
+        w_away, f_away = _conformal(gap, curvature, slope, SPAN, 0.0, u_sum=4.0, u_slide=1.5)
+        assert w_away == 0.0 and f_away == pytest.approx(f, rel=1e-14)
+
+    def test_flat_limit_is_the_v_wall_law(self):
+        # flat unbounded wall: 1/R_eq = 1/r, g = 0, extents -> infinity: Martin and Couette with
+        # R = r; the finite-extent deficits fall like (b / L)^2 (load) and b / L (shear)
+        gap = 1e-5
+        b = math.sqrt(2.0 * R_ROLLER * gap)
+        w_flat = laws.martin_load(ETA, 4.0, R_ROLLER, L_ROLLER, gap)
+        f_flat = laws.couette_shear(ETA, L_ROLLER, R_ROLLER, gap, 1.5, math.pi)
+        for span in (1e-2, 1e-1, 1.0, 10.0):
+            w, f = _conformal(gap, 1.0 / R_ROLLER, 0.0, span, span)
+            # Couette: 2 arctan(L/b) / pi = 1 - 2 b / (pi L) + ...;  load: the pressure ahead of
+            # an inlet at -L is O((b/L)^3), its load deficit O((b/L)^2)
+            assert abs(f / f_flat - 1.0) == pytest.approx(2.0 / math.pi * b / span, rel=0.01)
+            assert abs(w / w_flat - 1.0) < 3.0 * (b / span) ** 2
+        # the pocket law as a whole
+        a = laws.conformal_pocket_force(1e-6, -0.2, 4.0, 1.5, THRESH, K_POCKET, C_POCKET, ETA, 1.0 / R_ROLLER, 0.0,
+                                        1e4, 1e4, L_ROLLER, MU_N, math.pi, V_REG)
+        ref = _pocket(1e-6, gap_rate=-0.2)
+        np.testing.assert_allclose(a, ref, rtol=2e-7)
+
+    def test_conformal_load_and_shear_exceed_the_cylinder_on_plane(self):
+        # near contact the arc's film (R_eq = r (r + sigma)/sigma = 172 mm over 5.2 mm of arc)
+        # carries and shears far more than the cylinder-on-plane law with R = r
+        assert 1.0 / C_CONTACT == pytest.approx(R_ROLLER * R_ARC / 0.15e-3, rel=1e-12)
+        assert 1.0 / C_CONTACT == pytest.approx(0.17167, rel=1e-4)
+        for gap in (THRESH, 1e-5):
+            w, f = _conformal(gap, C_CONTACT, 0.0, 0.5 * SPAN, 0.5 * SPAN)
+            assert w > 10.0 * laws.martin_load(ETA, 4.0, R_ROLLER, L_ROLLER, gap)
+            assert f > 2.0 * laws.couette_shear(ETA, L_ROLLER, R_ROLLER, gap, 1.5, math.pi)
+            # and stay below the unbounded conformal film (the arc's span bounds it)
+            assert w < laws.martin_load(ETA, 4.0, 1.0 / C_CONTACT, L_ROLLER, gap)
+            assert f < laws.couette_shear(ETA, L_ROLLER, 1.0 / C_CONTACT, gap, 1.5, math.pi)
+
+    def test_uniform_film_of_a_centred_roller(self):
+        # centred in the arc: the gap is sigma everywhere (curvature 0): no load, Couette span/h
+        sigma = 0.15e-3
+        w, f = _conformal(sigma, 0.0, 0.0, 2.3e-3, 2.9e-3)
+        assert w < 1e-100  # (R_eq -> infinity is floored at b = 1e60 m)
+        assert f == pytest.approx(ETA * L_ROLLER * 1.5 * 5.2e-3 / sigma, rel=1e-12)
+        # and it is approached continuously as the curvature vanishes
+        # (for small curvature the load of the nearly uniform film is proportional to it)
+        w2, f2 = _conformal(sigma, 1e-6, 0.0, 2.3e-3, 2.9e-3)
+        w3, _ = _conformal(sigma, 1e-5, 0.0, 2.3e-3, 2.9e-3)
+        assert w2 == pytest.approx(0.1 * w3, rel=1e-4)
+        assert f2 == pytest.approx(f, rel=1e-6)
+
+    def test_continuous_where_the_outlet_meets_the_wall_end(self):
+        # the Swift-Stieber outlet x_e and the end of the outlet side: min(x_e, L_out), no step
+        gap, curvature = 1e-5, C_CONTACT
+        b = math.sqrt(gap / (0.5 * curvature))
+        x_e = b * math.tan(laws.reynolds_outlet(-math.atan(4e-3 / b)))
+        w0, _ = _conformal(gap, curvature, 0.0, x_e, 4e-3)
+        for d in (1e-9, 1e-12):
+            wa, _ = _conformal(gap, curvature, 0.0, x_e * (1 - d), 4e-3)
+            wb, _ = _conformal(gap, curvature, 0.0, x_e * (1 + d), 4e-3)
+            assert abs(wa - w0) < 10 * d * w0 and abs(wb - w0) < 10 * d * w0
+
+    @pytest.mark.parametrize("u_sum", [4.0, -4.0])
+    def test_continuous_at_the_span_limit(self, u_sum):
+        # inside the span near its end (extent e -> 0, g = 0) vs at the end (extent 0, g -> 0)
+        gap, curvature = 8e-6, C_CONTACT
+        at = np.array(_conformal(gap, curvature, 0.0, SPAN, 0.0, u_sum=u_sum))
+        for d in (1e-9, 1e-12):
+            inside = np.array(_conformal(gap, curvature, 0.0, SPAN - d, d, u_sum=u_sum))
+            beyond = np.array(_conformal(gap, curvature, 0.02 * d / 1e-9 * 1e-9, SPAN, 0.0, u_sum=u_sum))
+            np.testing.assert_allclose(inside, at, rtol=1e-8 + 1e3 * d / SPAN, atol=1e-12)
+            np.testing.assert_allclose(beyond, at, rtol=1e-8 + 1e3 * d / SPAN, atol=1e-12)
+
+    @pytest.mark.parametrize("gap_rate", [0.0, -0.5, 0.5])
+    def test_continuous_at_threshold(self, gap_rate):
+        def f(gap):
+            return np.array(laws.conformal_pocket_force(gap, gap_rate, 4.0, 1.5, THRESH, K_POCKET, C_POCKET, ETA,
+                                                        C_CONTACT, 0.0, 3e-3, 2e-3, L_ROLLER, MU_N, math.pi, V_REG)[:2])
+        at = f(THRESH)
+        for eps in (1e-14, 1e-17):
+            asp = (K_POCKET + C_POCKET * abs(gap_rate)) * eps ** (10 / 9)
+            assert np.all(np.abs(f(THRESH - eps) - at) <= [1.01 * asp, 1.01 * MU_N * asp] + 1e-12 * at)
+            assert np.all(np.abs(f(THRESH + eps) - at) <= 1e-12 * at + 10 * at * eps / THRESH)
+
+    def test_pocket_force_regimes(self):
+        # hydrodynamic regime: film only; asperity regime: Hertz + mu_n + film at the threshold
+        film = _conformal(1e-5, C_CONTACT, 0.0, 3e-3, 2e-3)
+        f_n, f_t, f_c = laws.conformal_pocket_force(1e-5, -0.3, 4.0, 1.5, THRESH, K_POCKET, C_POCKET, ETA, C_CONTACT,
+                                                    0.0, 3e-3, 2e-3, L_ROLLER, MU_N, math.pi, V_REG)
+        assert f_c == 0.0 and (f_n, f_t) == pytest.approx(film, rel=1e-14)
+        gap, rate = 1e-6, -0.2
+        dn = (THRESH - gap) ** (10 / 9)
+        f_c_ref = K_POCKET * dn + C_POCKET * dn * 0.2
+        w_th, f_th = _conformal(THRESH, C_CONTACT, 0.0, 3e-3, 2e-3)
+        f_n, f_t, f_c = laws.conformal_pocket_force(gap, rate, 4.0, 1.5, THRESH, K_POCKET, C_POCKET, ETA, C_CONTACT,
+                                                    0.0, 3e-3, 2e-3, L_ROLLER, MU_N, math.pi, V_REG)
+        assert f_c == pytest.approx(f_c_ref, rel=1e-12)
+        assert f_n == pytest.approx(f_c_ref + w_th, rel=1e-12)
+        assert f_t == pytest.approx(f_th + MU_N * f_c_ref * 1.5 / math.hypot(1.5, V_REG), rel=1e-12)
+        # couette_coefficient k scales the shear as k / pi (the paper's k = 2)
+        f2 = laws.conformal_couette_shear(ETA, L_ROLLER, 1e-5, C_CONTACT, 0.0, 3e-3, 2e-3, 1.5, 2.0)
+        assert f2 == pytest.approx(film[1] * 2.0 / math.pi, rel=1e-14)
+
+    def test_vectorised_and_compiled(self):
+        numba = pytest.importorskip("numba")
+        n = N_ROLLERS
+        gap = RNG.uniform(1e-6, 2e-4, n)
+        curv = RNG.uniform(-3.0, 8.0, n)
+        slope = RNG.uniform(0.0, 0.04, n) * (RNG.uniform(size=n) > 0.5)
+        sp = RNG.uniform(0.0, SPAN, n)
+        sm = np.where(slope > 0, 0.0, SPAN - sp)
+        sp = np.where(slope > 0, SPAN, sp)
+        us = RNG.uniform(-10, 10, n)
+        ud = RNG.uniform(-2, 2, n)
+        args = (gap, -0.1, us, ud, THRESH, K_POCKET, C_POCKET, ETA, curv, slope, sp, sm, L_ROLLER, MU_N, math.pi, V_REG)
+        out = laws.conformal_pocket_force(*args)
+
+        @numba.njit
+        def kernel(g, u1, u2, c, s, a, b):
+            return laws.conformal_pocket_force(g, -0.1, u1, u2, THRESH, K_POCKET, C_POCKET, ETA, c, s, a, b, L_ROLLER,
+                                               MU_N, math.pi, V_REG)
+
+        for i in range(n):
+            ref = laws.conformal_pocket_force(float(gap[i]), -0.1, float(us[i]), float(ud[i]), THRESH, K_POCKET,
+                                              C_POCKET, ETA, float(curv[i]), float(slope[i]), float(sp[i]),
+                                              float(sm[i]), L_ROLLER, MU_N, math.pi, V_REG)
+            jit = kernel(float(gap[i]), float(us[i]), float(ud[i]), float(curv[i]), float(slope[i]), float(sp[i]),
+                         float(sm[i]))
+            for k in range(3):
+                assert out[k][i] == pytest.approx(ref[k], rel=1e-14, abs=0)
+                assert jit[k] == pytest.approx(ref[k], rel=1e-12, abs=1e-300)
+            assert np.isfinite(ref).all() and ref[0] >= 0.0
+
+
 # --------------------------------------------------------------------------- guide land
 def _short_bearing_quad(eps, eps_dot, W, eta, R, L, c):
     """Ocvirk short bearing from Reynolds' equation.

@@ -321,3 +321,137 @@ def test_numba_compiled_geometry_agrees():
 
     for s in ((0.0, 0.0), (1e-4, 3e-4), (-5e-5, -1e-4)):
         np.testing.assert_allclose(kernel(*s), kernel.py_func(*s), rtol=1e-13, atol=1e-19)
+
+
+# --------------------------------------------------------------------------- arc film geometry
+def arc_film(s_t, s_r, side):
+    return pg.arc_wall_film(s_t, s_r, side, R, SIGMA, LIM_OUT, LIM_IN)
+
+
+def _normal_gap(phi, s, side):
+    """Gap along the arc's normal at angle phi (from the side's axis): R_a minus the distance from
+    the pocket centre to the roller surface along that ray."""
+    u = np.array([side * math.cos(phi), math.sin(phi)])
+    us = u @ s
+    return R_ARC - (us + math.sqrt(R * R - s @ s + us * us))
+
+
+class TestArcFilm:
+    SPAN = R_ARC * (LIM_OUT + LIM_IN)
+
+    @pytest.mark.parametrize("side", [1.0, -1.0])
+    def test_gap_and_normal_are_arc_wall(self, side):
+        s_t = RNG.uniform(-3e-4, 3e-4, 60)
+        s_r = RNG.uniform(-4e-4, 4e-4, 60)
+        a = arc(s_t, s_r, side)
+        b = arc_film(s_t, s_r, side)
+        for k in range(3):
+            np.testing.assert_array_equal(a[k], b[k])
+        # the two extents add up to the whole arc; both >= 0
+        np.testing.assert_allclose(b[3] + b[4], self.SPAN, rtol=1e-14)
+        assert np.all(b[3] >= 0) and np.all(b[4] >= 0)
+
+    @pytest.mark.parametrize("side", [1.0, -1.0])
+    def test_extents_along_the_contact_tangent(self, side):
+        # inside the span: moving the contact point along t = e_z x n = (n_r, -n_t) walks along the
+        # arc towards the end at span_plus; the leading arc's +t runs to the inner end
+        for ang_deg, rho in ((10.0, 1e-4), (-25.0, 1.2e-4), (20.0, 0.5e-4)):
+            ang = math.radians(ang_deg)
+            s = np.array([side * rho * math.cos(ang), rho * math.sin(ang)])
+            g, nt, nr, sp, sm, slope, _ = arc_film(s[0], s[1], side)
+            assert slope == pytest.approx(0.0, abs=1e-15)
+            e_pt = s + (g + R) * np.array([nt, nr])  # the minimum-film point on the arc
+            t = np.array([nr, -nt])
+            step = R_ARC * 1e-4
+            moved = e_pt + step * t
+            ang_moved = math.atan2(moved[1], side * moved[0])
+            to_inner, to_outer = R_ARC * (ang + LIM_IN), R_ARC * (LIM_OUT - ang)
+            if ang_moved < ang:  # +t goes to the inner end
+                assert sp == pytest.approx(to_inner, rel=1e-12) and sm == pytest.approx(to_outer, rel=1e-12)
+            else:
+                assert sp == pytest.approx(to_outer, rel=1e-12) and sm == pytest.approx(to_inner, rel=1e-12)
+            assert (ang_moved < ang) == (side > 0)
+
+    @pytest.mark.parametrize("side", [1.0, -1.0])
+    @pytest.mark.parametrize("rho, ang_deg", [(1e-4, 10.0), (1.4e-4, -20.0), (2e-4, 40.0), (2.5e-4, 70.0),
+                                              (2e-4, -60.0), (1e-4, 170.0), (1.5e-4, -150.0)])
+    def test_slope_and_curvature_of_the_film(self, side, rho, ang_deg):
+        # g and h'' of the gap along the arc from the minimum-film point into the arc, against a
+        # polynomial fit of the gap along the arc's normal (independent geometry)
+        ang = math.radians(ang_deg)
+        s = np.array([side * rho * math.cos(ang), rho * math.sin(ang)])
+        g, nt, nr, sp, sm, slope, curv = arc_film(s[0], s[1], side)
+        ang_c = math.atan2(s[1] + (g + R) * nr, side * (s[0] + (g + R) * nt))
+        into = 1.0 if ang_c < LIM_OUT - 1e-12 else -1.0  # the arc continues towards +angle unless at lim_out
+        beyond = not (-LIM_IN < ang < LIM_OUT)
+        x = np.linspace(0.0, 4e-5, 41) if beyond else np.linspace(-2e-5, 2e-5, 41)
+        h = np.array([_normal_gap(ang_c + into * xi / R_ARC, s, side) for xi in x])
+        c2, c1, c0 = np.polyfit(x, h, 4)[2:]
+        # the normal gap at the minimum is the closest distance to O(e^2 sin^2 D / r)
+        assert c0 == pytest.approx(g, rel=1e-3, abs=1e-9)
+        assert slope == pytest.approx(c1, abs=1e-6 * max(1.0, abs(c1)) + 1e-9)
+        assert curv == pytest.approx(2.0 * c2, rel=1e-6, abs=1e-6)
+        if beyond:
+            assert min(sp, sm) == 0.0 and max(sp, sm) == pytest.approx(self.SPAN, rel=1e-14)
+            assert slope > 0.0
+        else:
+            assert slope == pytest.approx(0.0, abs=1e-15)
+
+    def test_equivalent_radius(self):
+        # inside the span 1/R_eq = e (r + e)/(r R_a^2), e = sigma - h: at contact the conformal
+        # 1/r - 1/R_a = sigma/(r R_a) (R_eq = r (r + sigma)/sigma = 171.7 mm), centred 0
+        _, _, _, _, _, _, curv = arc_film(SIGMA, 0.0, 1.0)
+        assert curv == pytest.approx(1.0 / R - 1.0 / R_ARC, rel=1e-12)
+        assert 1.0 / curv == pytest.approx(R * (R + SIGMA) / SIGMA, rel=1e-12)
+        assert 1.0 / curv == pytest.approx(0.17167, rel=1e-4)
+        assert arc_film(0.0, 0.0, 1.0)[6] == 0.0
+        e = 0.6 * SIGMA
+        assert arc_film(-e, 0.0, -1.0)[6] == pytest.approx(e * (R + e) / (R * R_ARC**2), rel=1e-12)
+        # flat limit: a wall at R_a -> infinity (sigma = R_a - r) recovers the plane, 1/R_eq = 1/r
+        for big in (1.0, 1e3):
+            sig = big - R
+            g, _, _, _, _, slope, curv = pg.arc_wall_film(sig - 1e-5, 0.0, 1.0, R, sig, 0.5, 0.5)
+            assert g == pytest.approx(1e-5, rel=1e-6 * big)
+            assert curv * R == pytest.approx(1.0, abs=1.01 * R / big) and slope == 0.0  # 1 - r/R_a
+
+    @pytest.mark.parametrize("side", [1.0, -1.0])
+    def test_continuity_across_span_limit(self, side):
+        rho = 1.45e-4
+        for lim, sgn in ((LIM_OUT, 1.0), (LIM_IN, -1.0)):
+            for da in (1e-7, 1e-9):
+                res = []
+                for d in (-da, da):
+                    ang = sgn * (lim + d)
+                    res.append(np.array(arc_film(side * rho * math.cos(ang), rho * math.sin(ang), side)))
+                jump = np.abs(res[1] - res[0])
+                assert jump[0] < 1e-15 and jump[5] < 0.05 * da and jump[6] < 1e-2 * da  # g ~ (e / R_a) D
+                assert jump[3] < 2 * R_ARC * da + 1e-18 and jump[4] < 2 * R_ARC * da + 1e-18
+
+    def test_pocket_law_continuous_across_span_limit(self):
+        # geometry and conformal law together: the wall forces do not jump where the roller's
+        # direction leaves the arc's span (the film changes from the parabola to the edge film)
+        from contact_callbacks import laws
+
+        rho = SIGMA - 6e-6
+        for side in (1.0, -1.0):
+            for u_sum in (30.0, -30.0):
+                out = []
+                for d in (-1e-9, 1e-9):
+                    ang = LIM_OUT + d
+                    g, _, _, sp, sm, slope, curv = arc_film(side * rho * math.cos(ang), rho * math.sin(ang), side)
+                    out.append(np.array(laws.conformal_pocket_force(g, 0.0, u_sum, 40.0, 2.5e-6, 6.7e8, 1e8, 0.033,
+                                                                    curv, slope, sp, sm, 7e-3, 0.16, math.pi, 0.01)))
+                np.testing.assert_allclose(out[1], out[0], rtol=1e-6, atol=1e-12)
+                assert out[0][1] > 0.0
+
+
+def test_numba_compiled_arc_film_agrees():
+    numba = pytest.importorskip("numba")
+
+    @numba.njit
+    def kernel(s_t, s_r, side):
+        return pg.arc_wall_film(s_t, s_r, side, R, SIGMA, LIM_OUT, LIM_IN)
+
+    for s in ((0.0, 0.0), (1e-4, 3e-4), (-5e-5, -1e-4), (1.2e-4, 1e-5), (-2e-4, 2.5e-4)):
+        for side in (1.0, -1.0):
+            np.testing.assert_allclose(kernel(*s, side), kernel.py_func(*s, side), rtol=1e-12, atol=1e-19)
