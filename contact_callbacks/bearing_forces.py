@@ -43,10 +43,14 @@ _drag = laws.churning_drag
 _flat_gap = pocket_geometry.flat_wall_gap
 _arc_film = pocket_geometry.arc_wall_film
 
-# accumulator coordinates (energies, J)
+# accumulator coordinates (energies, J): drive work, the dissipation per component, and the
+# time integrals of the paper's formulas eqs. 14, 15 (inner, outer) and 17 (eq. 16 is the
+# churning dissipation itself), so that their window means are exact too
 ACC_DRIVE, ACC_POCKET, ACC_RACE_IN, ACC_RACE_OUT, ACC_CHURN, ACC_GUIDE = range(6)
-N_ACC = 6
-ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+ACC_EQ14, ACC_EQ15_IN, ACC_EQ15_OUT, ACC_EQ17 = range(6, 10)
+N_ACC = 10
+ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide",
+             "eq14_pocket", "eq15_raceway_inner", "eq15_raceway_outer", "eq17_cage_guide")
 
 # per-roller record columns
 (R_FN_IN, R_FT_IN, R_U_IN, R_FN_OUT, R_FT_OUT, R_U_OUT) = range(6)
@@ -238,6 +242,9 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
     vyc = qd[ic + 1]
     wc = qd[ic + 2]
     p_pocket = 0.0
+    q14 = 0.0
+    q15_in = 0.0
+    q15_out = 0.0
     p_in = 0.0
     p_out = 0.0
     p_churn = 0.0
@@ -282,6 +289,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         F[1] -= gy
         F[2] += _cross(R_in * nx, R_in * ny, -gx, -gy)
         p_in += (fn - fel) * ddot + ft * u
+        q15_in += abs(ft * u)
         v_el += _hertz_energy(delta, Kr)
         if do_rec:
             rec[j, 0] = fn
@@ -309,6 +317,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         fy += gy
         m += _cross(r * nx, r * ny, gx, gy)
         p_out += (fn - fel) * ddot + ft * u
+        q15_out += abs(ft * u)
         v_el += _hertz_energy(delta, Kr)
         if do_rec:
             rec[j, 3] = fn
@@ -383,6 +392,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
             F[ic + 2] += _cross(cpx - xc, cpy - yc, -gx, -gy)
             p_w = (f_n - fel) * (-gap_rate) + f_t * u_sl
             p_pk += p_w
+            q14 += r * abs(w) * abs(f_t)  # eq. 14: 1/2 D_r |omega_m| |T_n|
             v_el += _hertz_energy(dcl - gap, Kp)
             if do_rec:
                 rec[j, 6 + slot] = f_n
@@ -446,6 +456,11 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
     F[na + 3] = p_out
     F[na + 4] = p_churn
     F[na + 5] = p_guide
+    F[na + 6] = q14
+    F[na + 7] = q15_in
+    F[na + 8] = q15_out
+    w_land = wi if par[33] > 0.5 else 0.0
+    F[na + 9] = par[27] * abs(go[9]) * abs(wc - w_land)  # eq. 17: 1/2 D_b |F_friction| |omega_b - omega_land|
     if do_rec:
         grec[0] = m_drive
         grec[1] = v_el

@@ -79,9 +79,10 @@ _flat_gap = pocket_geometry.flat_wall_gap
 _arc_film = pocket_geometry.arc_wall_film
 
 # energy accumulators, in the order of models.exudyn_model (contact_callbacks.bearing_forces.ACC_NAMES)
-ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
-N_ACC = 6
-E_DRIVE, E_POCKET, E_RIN, E_ROUT, E_CHURN, E_GUIDE = range(N_ACC)
+ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide",
+             "eq14_pocket", "eq15_raceway_inner", "eq15_raceway_outer", "eq17_cage_guide")
+N_ACC = 10
+E_DRIVE, E_POCKET, E_RIN, E_ROUT, E_CHURN, E_GUIDE, P14, P15I, P15O, P17 = range(N_ACC)
 # per-roller record columns (same meaning and order as bearing_forces.REC_NAMES)
 REC_NAMES = (["Fn_in", "Ft_in", "u_in", "Fn_out", "Ft_out", "u_out"]
              + [f"Fn_{w}" for w in "abcd"] + [f"Ft_{w}" for w in "abcd"] + [f"u_{w}" for w in "abcd"]
@@ -212,6 +213,9 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
     e_out = 0.0
     e_pk = 0.0
     e_ch = 0.0
+    s14 = 0.0
+    s15i = 0.0
+    s15o = 0.0
     v_el = 0.0
     xi, yi = y[0], y[1]
     ui, vi, wi = y[nq], y[nq + 1], y[nq + 2]
@@ -255,6 +259,7 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         fel = _hertz_el(dlt, Kr)
         p_in = -(fx * rvx + fy * rvy) - fel * dlt_dot
         e_in += p_in
+        s15i += abs(mu * fn * slip)
         v_el += _hertz_energy(dlt, Kr)
         if dlt > pen:
             _mark(flag, 1.0, j, 0.0, t)
@@ -282,6 +287,7 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         _apply(G, i, fx, fy, lrx, lry)
         fel = _hertz_el(dlt, Kr)
         e_out += -(fx * rvx + fy * rvy) - fel * dlt_dot
+        s15o += abs(mu * fn * slip)
         v_el += _hertz_energy(dlt, Kr)
         if dlt > pen:
             _mark(flag, 1.0, j, 1.0, t)
@@ -360,6 +366,7 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
             fel = _hertz_el(dcl - gap, Kp)
             p_w = -p_pair + fel * gap_rate
             p_pk += p_w
+            s14 += 0.5 * (2.0 * r) * abs(wr) * abs(f_t)
             v_el += _hertz_energy(dcl - gap, Kp)
             if dcl - gap > pen:
                 _mark(flag, 1.0, j, 2.0, t)
@@ -458,6 +465,10 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
     dy[o + E_ROUT] = e_out
     dy[o + E_CHURN] = e_ch
     dy[o + E_GUIDE] = e_guide
+    dy[o + P14] = s14
+    dy[o + P15I] = s15i
+    dy[o + P15O] = s15o
+    dy[o + P17] = R * abs(ffr) * abs(wj - wb)
     if do_rec:
         grec[0] = t_drive
         grec[1] = v_el

@@ -19,6 +19,10 @@ from .derived import Derived
 from .parameters import BearingParams
 
 COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+DISSIPATION = slice(1, 6)  # accumulator columns of the dissipation per component (COMPONENTS order)
+# accumulator columns holding the time integrals of eqs. 14-17, per component (eq. 16 is the churning dissipation)
+PAPER_ACC = {"pocket": bf.ACC_EQ14, "raceway_inner": bf.ACC_EQ15_IN, "raceway_outer": bf.ACC_EQ15_OUT,
+             "churning": bf.ACC_CHURN, "cage_guide": bf.ACC_EQ17}
 
 
 @dataclass(frozen=True)
@@ -40,7 +44,8 @@ def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i
     dt = t[i1] - t[i0]
     if dt <= 0:
         return math.nan, math.nan
-    return float(np.sum(acc[i1, 1:] - acc[i0, 1:]) / dt), float((theta_c[i1] - theta_c[i0]) / dt)
+    return (float(np.sum(acc[i1, DISSIPATION] - acc[i0, DISSIPATION]) / dt),
+            float((theta_c[i1] - theta_c[i0]) / dt))
 
 
 MIN_WINDOW = 0.025  # s; a 25 ms mean of the default case scatters by 0.6 % (docs/model.md §10.1)
@@ -91,7 +96,7 @@ def energy_audit(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, i0: i
     pe = potential_energy(q[[i0, i1]], p, d, z)
     el = grec[[i0, i1], bf.G_ELASTIC]
     w_drive = float(acc[i1, 0] - acc[i0, 0])
-    diss = float(np.sum(acc[i1, 1:] - acc[i0, 1:]))
+    diss = float(np.sum(acc[i1, DISSIPATION] - acc[i0, DISSIPATION]))
     d_ke, d_pe, d_el = float(ke[1] - ke[0]), float(pe[1] - pe[0]), float(el[1] - el[0])
     residual = w_drive - diss - d_ke - d_pe - d_el
     scale = max(abs(w_drive), abs(diss), 1e-30)
@@ -131,9 +136,10 @@ def summarise(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, window: 
     dt = t[i1] - t[i0]
     diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
     diss["total"] = float(sum(diss.values()))
-    paper = paper_power_series(arr, p, d)
     sl = slice(i0, i1 + 1)
-    power = {k: float(np.mean(v[sl])) for k, v in paper.items()}
+    # eqs. 14-18: exact window means of their time integrals (accumulators), not sample means
+    power = {name: float((acc[i1, col] - acc[i0, col]) / dt) for name, col in PAPER_ACC.items()}
+    power["total"] = float(sum(power.values()))
     theta_c = arr["q"][:, -1]
     w_c = float((theta_c[i1] - theta_c[i0]) / dt)
     w_epi = d.epicyclic_cage_speed_rad_s

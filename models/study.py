@@ -61,7 +61,8 @@ DEFAULT_POCKETS: tuple[PocketSpec, ...] = (OPTIMISED_V, ARC)
 V_GRID_POCKETS: tuple[PocketSpec, ...] = tuple(("v", a, b) for a, b in l16_design())
 
 COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
-ACC_COLUMNS = ("drive",) + COMPONENTS  # columns of arrays["acc"] (contact_callbacks.bearing_forces.ACC_NAMES)
+# the first columns of arrays["acc"] (contact_callbacks.bearing_forces.ACC_NAMES; then the eqs. 14-17 integrals)
+ACC_COLUMNS = ("drive",) + COMPONENTS
 N_SUBWINDOWS = 4
 
 #: Columns of a result row, in CSV order.
@@ -348,8 +349,15 @@ def stable_scatter(t: np.ndarray, acc: np.ndarray, t0: float, t1: float,
     edges = np.linspace(t0, t1, n + 1)
     e = np.column_stack([np.interp(edges, t, acc[:, k]) for k in range(acc.shape[1])])
     means = np.diff(e, axis=0) / np.diff(edges)[:, None]
-    total = means[:, 1:1 + len(COMPONENTS)].sum(axis=1)
-    pocket = means[:, 1]
+    from .results import PAPER_ACC
+
+    if acc.shape[1] > max(PAPER_ACC.values()):  # the eqs. 14-18 integrals, as pocket_power_W and total_power_W
+        cols = [PAPER_ACC[c] for c in COMPONENTS]
+        total = means[:, cols].sum(axis=1)
+        pocket = means[:, PAPER_ACC["pocket"]]
+    else:  # dissipation columns only
+        total = means[:, 1:1 + len(COMPONENTS)].sum(axis=1)
+        pocket = means[:, 1]
     return float(np.std(total, ddof=1)), float(np.std(pocket, ddof=1))
 
 

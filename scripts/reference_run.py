@@ -30,6 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from models.case import DEFAULT_STEP  # noqa: E402
 from models.parameters import BearingParams  # noqa: E402
+from models.results import DISSIPATION  # noqa: E402
 
 STARTS = {"above": 1.0, "below": 0.03}
 
@@ -37,19 +38,17 @@ STARTS = {"above": 1.0, "below": 0.03}
 def _run(args: tuple[str, float, float, str, float]) -> dict:
     name, fraction, t_end, engine, step = args
     from models.case import make_model
-    from models.results import paper_power_series
 
     p = BearingParams()
     model = make_model(p, engine, step, 1.0e-3, fraction)
     wall = model.run(t_end)
     arr = model.recording.arrays()
-    paper = paper_power_series(arr, p, model.derived)
     return {"name": name, "speed_fraction": fraction, "wall_s": wall, "t": arr["t"], "acc": arr["acc"],
-            "theta_c": arr["q"][:, -1], "paper": paper}
+            "theta_c": arr["q"][:, -1]}
 
 
 def _window_stats(r: dict, t0: float, t1: float) -> dict:
-    from models.results import COMPONENTS
+    from models.results import COMPONENTS, PAPER_ACC
 
     t, acc, th = r["t"], r["acc"], r["theta_c"]
     i0 = int(np.searchsorted(t, t0 - 1e-9))
@@ -57,11 +56,12 @@ def _window_stats(r: dict, t0: float, t1: float) -> dict:
     dt = t[i1] - t[i0]
     diss = {c: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, c in enumerate(COMPONENTS)}
     diss["total"] = float(sum(diss.values()))
-    paper = {k: float(np.mean(v[i0:i1 + 1])) for k, v in r["paper"].items()}
+    paper = {k: float((acc[i1, col] - acc[i0, col]) / dt) for k, col in PAPER_ACC.items()}
+    paper["total"] = float(sum(paper.values()))
     out = {"window_s": [float(t[i0]), float(t[i1])], "dissipated_power_W": diss, "power_loss_W": paper,
            "drive_power_W": float((acc[i1, 0] - acc[i0, 0]) / dt),
            "cage_speed_rad_s": float((th[i1] - th[i0]) / dt)}
-    e_tot = acc[:, 1:].sum(axis=1)
+    e_tot = acc[:, DISSIPATION].sum(axis=1)
     for w in (0.025, 0.05):
         stride = max(1, int(round(w / (t[1] - t[0]))))
         idx = np.arange(i0, i1 + 1, stride)
@@ -131,7 +131,7 @@ def _figure(runs: list[dict], path: Path, w_epi: float, balanced: Path | None) -
         tm = 0.5 * (t[idx][1:] + t[idx][:-1])
         label = f"start at {r['speed_fraction']:g} x epicyclic"
         ax[0].plot(tm, np.diff(th[idx]) / np.diff(t[idx]), label=label)
-        ax[1].plot(tm, np.diff(acc[idx, 1:].sum(axis=1)) / np.diff(t[idx]), label=label)
+        ax[1].plot(tm, np.diff(acc[idx, DISSIPATION].sum(axis=1)) / np.diff(t[idx]), label=label)
     if balanced is not None and (balanced / "timeseries.npz").is_file():
         b = np.load(balanced / "timeseries.npz")
         t, th, acc = b["t"], b["q"][:, -1], b["acc"]
@@ -139,7 +139,7 @@ def _figure(runs: list[dict], path: Path, w_epi: float, balanced: Path | None) -
         idx = np.arange(0, len(t), stride)
         tm = 0.5 * (t[idx][1:] + t[idx][:-1])
         ax[0].plot(tm, np.diff(th[idx]) / np.diff(t[idx]), "k.", ms=4, label="balanced start (run_case)")
-        ax[1].plot(tm, np.diff(acc[idx, 1:].sum(axis=1)) / np.diff(t[idx]), "k.", ms=4,
+        ax[1].plot(tm, np.diff(acc[idx, DISSIPATION].sum(axis=1)) / np.diff(t[idx]), "k.", ms=4,
                    label="balanced start (run_case)")
     ax[0].set_ylabel("cage speed (20 ms means) / (rad/s)")
     ax[1].set_ylabel("dissipated power (20 ms means) / W")

@@ -111,7 +111,7 @@ def test_energy_balance_closes(case):
     ke = 0.5 * (m * (v[:, :, 0] ** 2 + v[:, :, 1] ** 2)).sum(1) + 0.5 * (inertia * v[:, :, 2] ** 2).sum(1)
     pe = p.operating.gravity * (m * q[:, :, 1]).sum(1) + p.operating.radial_load * q[:, 0, 1]
     stored = ke + pe + a["grec"][:, 1]
-    balance = a["acc"][:, 0] - a["acc"][:, 1:].sum(1) - (stored - stored[0])
+    balance = a["acc"][:, 0] - a["acc"][:, 1:6].sum(1) - (stored - stored[0])
     assert np.max(np.abs(balance)) < 1e-5 * a["acc"][-1, 0]
 
 

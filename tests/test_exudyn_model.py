@@ -201,3 +201,20 @@ def test_run_case_writes_outputs(tmp_path):
     assert len(s["roller_mean_force_N"]["inner"]) == 8
     for name in ("pocket_power.png", "speeds.png", "pocket_forces.png", "timeseries.npz", "timeseries.csv"):
         assert (out / name).is_file()
+
+
+def test_paper_power_integrals_match_the_sampled_formulas():
+    """The accumulated eqs. 14-17 equal the trapezoidal time integral of the same formulas
+    evaluated from the per-step records by models.results.paper_power_series (separate code)."""
+    from models.results import PAPER_ACC, paper_power_series
+
+    p = BearingParams().replace(geometry__n_rollers=8, operating__radial_load=900.0)
+    m = ExudynBearing(p, step=2e-6, record_period=2e-6, sensors=False, speed_fraction=0.9)
+    m.run(0.002)
+    arr = m.recording.arrays()
+    series = paper_power_series(arr, p, m.derived)
+    t = arr["t"]
+    for name, col in PAPER_ACC.items():
+        integral = np.trapezoid(series[name], t)
+        acc = arr["acc"][-1, col] - arr["acc"][0, col]
+        assert acc == pytest.approx(integral, rel=2e-3, abs=1e-9), name

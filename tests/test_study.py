@@ -208,7 +208,7 @@ def test_run_option_keys_match_run_case():
     from contact_callbacks import bearing_forces as bf
     from models.results import COMPONENTS
 
-    assert tuple(bf.ACC_NAMES) == st.ACC_COLUMNS and tuple(COMPONENTS) == st.COMPONENTS
+    assert tuple(bf.ACC_NAMES[:len(st.ACC_COLUMNS)]) == st.ACC_COLUMNS and tuple(COMPONENTS) == st.COMPONENTS
 
 
 # -- runner ----------------------------------------------------------------------------------------------
