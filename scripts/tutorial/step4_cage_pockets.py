@@ -6,7 +6,7 @@ bearing of step 3 plus the cage (a 28th ``NodeRigidBody2D`` + ``ObjectRigidBody2
 ``ObjectGenericODE2`` calls the compiled kernel ``contact_callbacks.bearing_forces`` that adds
 the pocket walls (corrected eqs. 1-5: Hertz-Lee-Wang asperity force below the film threshold,
 Martin film load and Couette shear at every gap), oil churning and the cage guide land.  An
-extra ``NodeGenericODE2`` carries six energy accumulators; a ``PostStepUserFunction`` records.
+extra ``NodeGenericODE2`` carries the energy accumulators; the force callback's first RK stage records.
 
 The roller's position in its pocket is drawn in the pocket frame (t along the circumference,
 r outwards) against the contours gap = 0 and gap = film threshold of the pocket walls

@@ -51,6 +51,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     s_energy = mbs.AddSensor(eii.SensorNode(nodeNumber=model.acc_node, storeInternal=True,
                                             outputVariableType=ovt.Coordinates_t))
     mbs.Assemble()  # the new sensors join the system
+    # registered sensors are collected over all of run()'s chunks by model.sensor_data(name)
+    model.sensor_numbers["cage_position"] = s_cage_pos
+    model.sensor_numbers["energies"] = s_energy
     wall = model.run(t_end)
     arr = model.recording.arrays()
     t = arr["t"]
@@ -62,9 +65,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     w_ring = model.sensor_data("inner_ring_angular_velocity")
     w_cage = model.sensor_data("cage_angular_velocity")
     w_roll = model.sensor_data("roller1_angular_velocity")
-    energy = np.asarray(mbs.GetSensorStoredData(s_energy))
-    cage_pos = np.asarray(mbs.GetSensorStoredData(s_cage_pos))
-    # the accumulator sensor and the post-step recording hold the same energies at the same times
+    energy = model.sensor_data("energies")
+    cage_pos = model.sensor_data("cage_position")
+    # the accumulator sensor and the model's recording hold the same energies at the same times
     k = np.searchsorted(energy[:, 0], t - 1e-12)
     ok = (k < len(energy)) & (np.abs(energy[np.minimum(k, len(energy) - 1), 0] - t) < 1e-9)
     sensor_vs_record = float(np.max(np.abs(energy[k[ok], 1:] - arr["acc"][ok])))
