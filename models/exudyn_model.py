@@ -138,7 +138,6 @@ class ExudynBearing:
         kernel(0.0, np.concatenate([self.q0, np.zeros(bf.N_ACC)]),
                np.concatenate([self.v0, np.zeros(bf.N_ACC)]), par, F, rec, grec, flag, True)
         self.flag[:] = 0.0
-        self.recording.t.clear()
 
     # ------------------------------------------------------------------ run
     def evaluate(self, q: np.ndarray, qd: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
