@@ -7,6 +7,8 @@
     python scripts/run_study.py v_vs_arc --out out/study     # Fig. 9-12: optimised V (40, 50 deg) vs arc pocket
     python scripts/run_study.py all --out out/study --scheduler tcp://127.0.0.1:8786
     python scripts/run_study.py orthogonal --out out/smoke --quick --engine ode
+    python scripts/run_study.py early --out out/study          # Table 5's early window: L16 at 100 N, mean over
+                                                               # 0.05-0.1 s from the epicyclic start (a transient)
     python scripts/run_study.py plot --out out/study           # only regenerate the figures from the CSVs
 
 Every finished case is written at once to DIR/cases/<case_id>.json; running the same command again
@@ -31,7 +33,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from models import study as st  # noqa: E402
 from models.parameters import ParameterError  # noqa: E402
 
-STUDIES = ("speed", "load", "orthogonal", "v_vs_arc", "all")
+STUDIES = ("speed", "load", "orthogonal", "v_vs_arc", "all", "early")
+EARLY_SUBDIR = "early_window"  # its cases differ from the stable-stage ones only in run options
+EARLY_RUN_OPTIONS = {"start": "epicyclic", "t_end": 0.1}  # stable window = last 2 x 25 ms = 0.05-0.1 s
 QUICK_ROLLERS = 6
 QUICK_T_MAX = 4.0e-3
 QUICK_SPEEDS = (12000.0, 24000.0)
@@ -90,6 +94,9 @@ def build_specs(a: argparse.Namespace) -> list[st.CaseSpec]:
         specs += st.orthogonal(st.CRITICAL_LOAD_N, st.HIGH_SPEED_RPM, **kw)
     if a.study in ("v_vs_arc", "all"):
         specs += st.v_vs_arc(speeds, loads, **kw)
+    if a.study == "early":
+        specs += st.orthogonal(st.LIGHT_LOAD_N, st.HIGH_SPEED_RPM, study="orthogonal_100N_early",
+                               run_options={**opts, **EARLY_RUN_OPTIONS}, extra_overrides=extra)
     return specs
 
 
@@ -127,6 +134,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
 
+    if a.study == "early":
+        a.out = a.out / EARLY_SUBDIR
     n = len({s.case_id for s in specs})
     print(f"{prog}: {a.study}: {n} cases, run options {specs[0].run_options}, "
           + (f"Dask scheduler {a.scheduler}" if a.scheduler else f"{a.workers or 'all'} local workers"),

@@ -1,0 +1,162 @@
+#!/usr/bin/env python3
+"""Write the tables of docs/results.md from the study CSVs (no simulation).
+
+    python scripts/results_tables.py [--data docs/data] [--page docs/results.md]
+
+Every table sits in the page between ``<!-- table:NAME -->`` and ``<!-- /table:NAME -->``;
+this script replaces what is between the markers, so the prose around them stays.  The
+paper's Tables 5 and 6 (pocket frictional power loss of the L16 runs) are transcribed
+below from the paper and analysed with the same range analysis as ours.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from models.orthogonal import l16_design, range_analysis  # noqa: E402
+
+# the paper's Tables 5 (100 N) and 6 (900 N), 24 000 r/min, in run order (alpha slow, beta fast), W
+PAPER_TABLE_5 = (881.74, 821.74, 1003.28, 1073.89, 1193.65, 1050.81, 1001.21, 1171.45,
+                 1153.67, 1178.06, 1046.67, 1113.32, 985.28, 1020.39, 1126.89, 994.92)
+PAPER_TABLE_6 = (1658.57, 1401.64, 1711.74, 1850.83, 1916.03, 1578.40, 1691.80, 1836.26,
+                 1560.91, 1807.28, 1738.58, 1922.16, 1763.61, 1610.59, 1718.27, 1965.65)
+
+
+def read(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def f(row: dict[str, str], key: str) -> float:
+    try:
+        return float(row[key])
+    except (KeyError, ValueError):
+        return math.nan
+
+
+def conv(row: dict[str, str]) -> str:
+    return "yes" if row.get("converged", "").lower() in ("true", "1") else "**no**"
+
+
+def orthogonal_table(rows: list[dict[str, str]], paper: tuple[float, ...]) -> str:
+    by = {(f(r, "alpha_deg"), f(r, "beta_deg")): r for r in rows}
+    out = ["| run | α / ° | β / ° | paper, pocket / W | ours, pocket eq. 14 / W (± s.d.) | ours, pocket dissipated / W "
+           "| ours, total eq. 18 / W | cage slip | converged |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for k, (a, b) in enumerate(l16_design()):
+        r = by.get((a, b))
+        if r is None:
+            out.append(f"| {k + 1} | {a:g} | {b:g} | {paper[k]:.2f} | (missing) | | | | |")
+            continue
+        out.append(f"| {k + 1} | {a:g} | {b:g} | {paper[k]:.2f} | {f(r, 'pocket_power_W'):.2f} "
+                   f"(± {f(r, 'pocket_power_sd_W'):.2f}) | {f(r, 'dissipated_pocket_W'):.2f} | "
+                   f"{f(r, 'total_power_W'):.1f} | {f(r, 'cage_slip'):.3f} | {conv(r)} |")
+    return "\n".join(out)
+
+
+def range_table(rows: list[dict[str, str]], paper: tuple[float, ...], key: str = "pocket_power_W") -> str:
+    design = l16_design()
+    by = {(f(r, "alpha_deg"), f(r, "beta_deg")): r for r in rows}
+    ours = [f(by[d], key) if d in by else math.nan for d in design]
+    out = ["| | factor | k1 (40°) | k2 (50°) | k3 (60°) | k4 (70°) | R | optimal level |",
+           "|---|---|---|---|---|---|---|---|"]
+    for label, resp in (("paper", list(paper)), ("ours", ours)):
+        if any(math.isnan(v) for v in resp):
+            out.append(f"| {label} | (incomplete) | | | | | | |")
+            continue
+        ra = range_analysis(design, resp)
+        for fr in ra.factors:
+            ks = " | ".join(f"{k:.2f}" for k in fr.k)
+            out.append(f"| {label} | {fr.name} | {ks} | {fr.R:.2f} | {fr.optimal_level:g}° |")
+        out.append(f"| {label} | order, optimum | {' > '.join(ra.order)} | | | | | "
+                   f"α = {ra.optimum['alpha']:g}°, β = {ra.optimum['beta']:g}° |")
+    return "\n".join(out)
+
+
+def sweep_table(rows: list[dict[str, str]], axis: str) -> str:
+    """V 40/50 against arc along one axis (speed or load)."""
+    def pocket_of(r: dict[str, str]) -> str:
+        return "arc" if r["pocket"] == "arc" else f"V {f(r, 'alpha_deg'):g}/{f(r, 'beta_deg'):g}"
+
+    keep = [r for r in rows if r["pocket"] == "arc" or (f(r, "alpha_deg"), f(r, "beta_deg")) == (40.0, 50.0)]
+    xs = sorted({f(r, axis) for r in keep})
+    unit = "r/min" if axis == "speed_rpm" else "N"
+    out = [f"| {axis.split('_')[0]} / {unit} | pocket | pocket eq. 14 / W | raceways eq. 15 / W | churning / W | "
+           "guide eq. 17 / W | total eq. 18 / W | dissipated / W | cage slip | converged |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for x in xs:
+        for r in sorted((r for r in keep if f(r, axis) == x), key=pocket_of, reverse=True):
+            race = f(r, "raceway_inner_power_W") + f(r, "raceway_outer_power_W")
+            out.append(f"| {x:g} | {pocket_of(r)} | {f(r, 'pocket_power_W'):.1f} | {race:.1f} | "
+                       f"{f(r, 'churning_power_W'):.1f} | {f(r, 'cage_guide_power_W'):.1f} | "
+                       f"{f(r, 'total_power_W'):.1f} | {f(r, 'dissipated_total_W'):.1f} | {f(r, 'cage_slip'):.3f} | "
+                       f"{conv(r)} |")
+    return "\n".join(out)
+
+
+def wall_force_table(rows: list[dict[str, str]], axis: str) -> str:
+    keep = [r for r in rows if r["pocket"] == "arc" or (f(r, "alpha_deg"), f(r, "beta_deg")) == (40.0, 50.0)]
+    out = ["| point | pocket | wall a / N | wall b / N | wall c / N | wall d / N |", "|---|---|---|---|---|---|"]
+    for x in sorted({f(r, axis) for r in keep}):
+        for r in sorted((r for r in keep if f(r, axis) == x), key=lambda r: r["pocket"], reverse=True):
+            name = "arc (a = leading, c = trailing arc)" if r["pocket"] == "arc" else "V 40/50"
+            walls = " | ".join(f"{f(r, f'wall_force_{w}_max_N'):.1f}" for w in "abcd")
+            out.append(f"| {x:g} {'r/min' if axis == 'speed_rpm' else 'N'} | {name} | {walls} |")
+    return "\n".join(out)
+
+
+def replace_block(page: str, name: str, body: str) -> str:
+    pat = re.compile(rf"(<!-- table:{name} -->\n)(?:.*?\n)?(<!-- /table:{name} -->)", re.S)
+    if not pat.search(page):
+        raise SystemExit(f"results_tables.py: marker <!-- table:{name} --> not in the page")
+    return pat.sub(lambda m: m.group(1) + body + "\n" + m.group(2), page)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", type=Path, default=Path("docs/data"))
+    ap.add_argument("--page", type=Path, default=Path("docs/results.md"))
+    a = ap.parse_args(argv)
+    need = ["orthogonal_100N.csv", "orthogonal_900N.csv", "v_vs_arc.csv", "orthogonal_100N_early.csv"]
+    missing = [n for n in need if not (a.data / n).is_file()]
+    if missing or not a.page.is_file():
+        print(f"results_tables.py: error: missing {missing or a.page}", file=sys.stderr)
+        return 2
+    o100, o900 = read(a.data / "orthogonal_100N.csv"), read(a.data / "orthogonal_900N.csv")
+    early = read(a.data / "orthogonal_100N_early.csv")
+    vva = read(a.data / "v_vs_arc.csv")
+    speed = [r for r in vva if f(r, "load_N") == 100.0]
+    load = [r for r in vva if f(r, "speed_rpm") == 24000.0]
+    page = a.page.read_text()
+    for name, body in (("orthogonal_100N", orthogonal_table(o100, PAPER_TABLE_5)),
+                       ("orthogonal_900N", orthogonal_table(o900, PAPER_TABLE_6)),
+                       ("range_100N", range_table(o100, PAPER_TABLE_5)),
+                       ("range_900N", range_table(o900, PAPER_TABLE_6)),
+                       ("range_100N_dissipated", range_table(o100, PAPER_TABLE_5, "dissipated_pocket_W")),
+                       ("early_100N", orthogonal_table(early, PAPER_TABLE_5)),
+                       ("range_100N_early", range_table(early, PAPER_TABLE_5)),
+                       ("v_vs_arc_speed", sweep_table(speed, "speed_rpm")),
+                       ("v_vs_arc_load", sweep_table(load, "load_N")),
+                       ("wall_forces_speed", wall_force_table(speed, "speed_rpm")),
+                       ("wall_forces_load", wall_force_table(load, "load_N"))):
+        page = replace_block(page, name, body)
+    fd, tmp = tempfile.mkstemp(dir=a.page.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(page)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, a.page)
+    print(f"tables written into {a.page}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
