@@ -1,8 +1,10 @@
 """Post-processing of a recorded run: stable stage, power loss (eqs. 14-18), energy audit.
 
 Means of powers come from the energy accumulators (integrated with the same RK4 stages as
-the motion), so a window mean is exact: (E(t1) - E(t0)) / (t1 - t0).  The paper's
-formulas (eqs. 14-18) are evaluated on the recorded samples and averaged over the window.
+the motion), so a window mean is exact: (E(t1) - E(t0)) / (t1 - t0).  This holds for the
+dissipation per component and for the paper's formulas (eqs. 14-17 are accumulators too,
+``PAPER_ACC``); ``paper_power_series`` evaluates eqs. 14-18 on the recorded samples for the
+time-series figures and as an independent check of the accumulated values.
 """
 
 from __future__ import annotations
@@ -46,6 +48,18 @@ def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i
         return math.nan, math.nan
     return (float(np.sum(acc[i1, DISSIPATION] - acc[i0, DISSIPATION]) / dt),
             float((theta_c[i1] - theta_c[i0]) / dt))
+
+
+def window_power_means(t: np.ndarray, acc: np.ndarray, i0: int, i1: int
+                       ) -> tuple[dict[str, float], dict[str, float]]:
+    """(dissipated power, eqs. 14-18 power) per component and total over samples i0..i1, W:
+    exact window means of the accumulated energies, (E(t1) - E(t0)) / (t1 - t0)."""
+    dt = t[i1] - t[i0]
+    diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
+    diss["total"] = float(sum(diss.values()))
+    paper = {name: float((acc[i1, col] - acc[i0, col]) / dt) for name, col in PAPER_ACC.items()}
+    paper["total"] = float(sum(paper.values()))
+    return diss, paper
 
 
 MIN_WINDOW = 0.025  # s; a 25 ms mean of the default case scatters by 0.6 % (docs/model.md §10.1)
@@ -105,7 +119,8 @@ def energy_audit(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, i0: i
 
 
 def paper_power_series(arr: dict[str, np.ndarray], p: BearingParams, d: Derived) -> dict[str, np.ndarray]:
-    """Eqs. (14)-(18) evaluated at each recorded sample.
+    """Eqs. (14)-(18) evaluated at each recorded sample (for time-series figures; window
+    means use the accumulated integrals, ``PAPER_ACC``, which a test compares with these).
 
     (14) pocket: sum over rollers and walls of 1/2 D_r |omega_m| |T_n| (omega_m the roller's
          spin, as printed); (15) raceways: sum |T_N V_N| with the sliding speed V_N;
@@ -134,12 +149,8 @@ def summarise(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, window: 
     t, acc = arr["t"], arr["acc"]
     i0, i1 = window.i0, window.i1
     dt = t[i1] - t[i0]
-    diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
-    diss["total"] = float(sum(diss.values()))
+    diss, power = window_power_means(t, acc, i0, i1)
     sl = slice(i0, i1 + 1)
-    # eqs. 14-18: exact window means of their time integrals (accumulators), not sample means
-    power = {name: float((acc[i1, col] - acc[i0, col]) / dt) for name, col in PAPER_ACC.items()}
-    power["total"] = float(sum(power.values()))
     theta_c = arr["q"][:, -1]
     w_c = float((theta_c[i1] - theta_c[i0]) / dt)
     w_epi = d.epicyclic_cage_speed_rad_s

@@ -29,6 +29,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,10 +37,17 @@ from .derived import Derived, derive
 from .initial_state import quasi_static_state
 from .parameters import BearingParams
 
+if TYPE_CHECKING:
+    from .ode_model import OdeBearing
+
 
 @dataclass(frozen=True)
 class BalancedStart:
-    """The torque-balanced start and how it was found."""
+    """The torque-balanced start and how it was found.
+
+    cage_speed_rad_s: the cage speed at the end of the settling run; net_torque_Nm: |dL/dt|
+    of the burst closest to balance (the one the settling run starts from); iterations:
+    cage speed and net torque of every burst."""
 
     q0: np.ndarray
     v0: np.ndarray
@@ -69,7 +77,7 @@ def _scale_set_speed(y: np.ndarray, z: int, factor: float) -> np.ndarray:
     return out
 
 
-def _burst(model, y0: np.ndarray, duration: float, settle: float, samples: int = 40
+def _burst(model: OdeBearing, y0: np.ndarray, duration: float, settle: float, samples: int = 40
            ) -> tuple[float, float, np.ndarray]:
     """Run the ODE model's compiled RK4 from y0; returns (dL/dt over [settle, duration] by a
     least-squares line, mean cage speed over the same span, end state)."""

@@ -48,16 +48,13 @@ def _run(args: tuple[str, float, float, str, float]) -> dict:
 
 
 def _window_stats(r: dict, t0: float, t1: float) -> dict:
-    from models.results import COMPONENTS, PAPER_ACC
+    from models.results import window_power_means
 
     t, acc, th = r["t"], r["acc"], r["theta_c"]
     i0 = int(np.searchsorted(t, t0 - 1e-9))
     i1 = int(np.searchsorted(t, t1 + 1e-9)) - 1
     dt = t[i1] - t[i0]
-    diss = {c: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, c in enumerate(COMPONENTS)}
-    diss["total"] = float(sum(diss.values()))
-    paper = {k: float((acc[i1, col] - acc[i0, col]) / dt) for k, col in PAPER_ACC.items()}
-    paper["total"] = float(sum(paper.values()))
+    diss, paper = window_power_means(t, acc, i0, i1)
     out = {"window_s": [float(t[i0]), float(t[i1])], "dissipated_power_W": diss, "power_loss_W": paper,
            "drive_power_W": float((acc[i1, 0] - acc[i0, 0]) / dt),
            "cage_speed_rad_s": float((th[i1] - th[i0]) / dt)}
