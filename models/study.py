@@ -37,13 +37,14 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from .defaults import RUN_DEFAULTS
+from .defaults import RUN_DEFAULTS, STUDY_ENGINE
 from .orthogonal import PAPER_LEVELS_DEG, l16_design
 from .parameters import BearingParams, ParameterError
 from .safe_io import FolderLock, atomic_write_text, check_output_folder, strict_json, write_manifest
 
 #: Options passed to ``models.case.run_case`` by every spec (copied into each spec when it is built).
-DEFAULT_RUN_OPTIONS: dict[str, Any] = {k: RUN_DEFAULTS[k] for k in ("engine", "step", "t_max", "tol")}
+DEFAULT_RUN_OPTIONS: dict[str, Any] = {**{k: RUN_DEFAULTS[k] for k in ("step", "t_max", "tol")},
+                                       "engine": STUDY_ENGINE}
 
 
 #: Operating ranges of the paper: 12000-24000 r/min at 100 N (Fig. 6, 9, 12), 100-900 N at 24000 r/min

@@ -152,7 +152,7 @@ class UncertaintyStudy:
         self.out_dir, self.data_dir = Path(out_dir), Path(data_dir)
         self.spec = tuple(uq.load_spec() if spec is None else spec)
         self.sizes, self.seed, self.points = sizes, seed, tuple(points)
-        self.run_options = {**st.DEFAULT_RUN_OPTIONS, "engine": "ode", **dict(run_options or {})}
+        self.run_options = {**st.DEFAULT_RUN_OPTIONS, **dict(run_options or {})}
         self.base_overrides = dict(base_overrides or {})
         for p in self.points:
             if p not in uq.OPERATING_POINTS:

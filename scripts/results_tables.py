@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import re
 import sys
@@ -154,18 +155,62 @@ def replace_block(page: str, name: str, body: str) -> str:
     return pat.sub(lambda m: m.group(1) + body + "\n" + m.group(2), page)
 
 
-def prose_values(o100: list[dict[str, str]], o900: list[dict[str, str]], vva: list[dict[str, str]],
-                 validation: list[dict[str, str]]) -> dict[str, str]:
+def study_facts(studies: list[list[dict[str, str]]]) -> dict[str, str]:
+    """Counts and ranges over the distinct cases of the stable-stage study CSVs."""
+    cases = {r["case_id"]: r for rows in studies for r in rows}
+    rows = list(cases.values())
+    conv = [r for r in rows if r["converged"] == "True"]
+    sim = [f(r, "simulated_s") for r in conv]
+    open_ = [f"{r['case_id']} (total {f(r, 'total_power_W'):.1f} ± {f(r, 'total_power_se_W'):.1f} W, "
+             f"{100 * f(r, 'total_power_se_W') / f(r, 'total_power_W'):.2f} %; cage speed ± "
+             f"{100 * f(r, 'cage_speed_se_rad_s') / f(r, 'cage_speed_rad_s'):.3f} %)"
+             for r in sorted(rows, key=lambda r: r["case_id"]) if r["converged"] != "True"]
+    return {"study_cases": f"{len(rows)}", "study_converged": f"{len(conv)}",
+            "study_not_converged": ", ".join(open_) if open_ else "none",
+            "study_simulated_ms": f"{min(sim) * 1e3:.0f}–{max(sim) * 1e3:.0f} ms",
+            "study_engines": ", ".join(sorted({r["engine"] for r in rows})),
+            "study_max_residual": f"{max(abs(f(r, 'energy_residual')) for r in rows):.1e}"}
+
+
+def agreement_table(summary: dict) -> str:
+    """Per quantity of docs/data/engine_agreement.json: how the two engines' means compare."""
+    names = {"total_power": "total power loss, eqs. 14-18", "dissipated_total": "total dissipated power",
+             "pocket_power": "pocket, eq. 14", "raceway_inner_power": "inner raceway, eq. 15",
+             "raceway_outer_power": "outer raceway, eq. 15", "churning_power": "churning, eq. 16",
+             "cage_guide_power": "cage guide land, eq. 17", "cage_speed": "cage speed"}
+    lines = [r"| quantity | cases | median \|z\| | within 2 SE | within 3 SE | largest \|z\| "
+             r"| median \|difference\| | largest \|difference\| |", "|---|---|---|---|---|---|---|---|"]
+    for key, q in summary["quantities"].items():
+        lines.append(f"| {names.get(key, key)} | {q['cases']} | {q['median_abs_z']:.2f} "
+                     f"| {100 * q['within_2']:.1f} % | {100 * q['within_limit']:.1f} % | {q['max_abs_z']:.1f} "
+                     f"| {100 * q['median_abs_diff_rel']:.3f} % | {100 * q['max_abs_diff_rel']:.2f} % |")
+    return "\n".join(lines)
+
+
+def agreement_exceptions(rows: list[dict[str, str]]) -> str:
+    """Cases converged in both engines whose means do not agree (models.engine_agreement.agrees), with the
+    quantities and their z."""
+    from vpocket_crb.models.engine_agreement import QUANTITIES, agrees
+
+    out = []
+    for r in rows:
+        if r["converged_ode"] != "True" or r["converged_exudyn"] != "True":
+            continue
+        bad = [f"{name.replace('_power', '').replace('_', ' ')} {f(r, name + '_z'):+.1f}"
+               for name, _, _ in QUANTITIES if not agrees(f(r, name + "_z"), f(r, name + "_diff_rel"))]
+        if bad:
+            out.append(f"{r['case_id']} ({', '.join(bad)})")
+    return "; ".join(out) if out else "none"
+
+
+def prose_values(o100: list[dict[str, str]], o900: list[dict[str, str]], vva: list[dict[str, str]]
+                 ) -> dict[str, str]:
     """The numbers the prose of the page quotes, computed from the CSVs (``<!-- value:NAME -->``)."""
     p900 = [f(r, "pocket_power_W") for r in o900]
     vals = {"pocket_900N_mean": f"{sum(p900) / len(p900):.1f}",
             "pocket_900N_range": f"{min(p900):.0f}–{max(p900):.0f}",
             "paper_900N_mean": f"{sum(PAPER_TABLE_6) / len(PAPER_TABLE_6):.1f}",
             "paper_900N_range": f"{min(PAPER_TABLE_6):.0f}–{max(PAPER_TABLE_6):.0f}"}
-    sd = sorted(o100, key=lambda r: -f(r, "total_power_sd_W"))
-    if sd and math.isfinite(f(sd[0], "total_power_sd_W")):
-        vals["noisiest_100N"] = ", ".join(
-            f"{f(r, 'alpha_deg'):g}/{f(r, 'beta_deg'):g} ({f(r, 'total_power_sd_W'):.1f} W)" for r in sd[:3])
     at = {r["pocket"]: r for r in vva if f(r, "speed_rpm") == 24000.0 and f(r, "load_N") == 100.0}
     if "v" in at and "arc" in at:
         v, arc = at["v"], at["arc"]
@@ -175,13 +220,6 @@ def prose_values(o100: list[dict[str, str]], o900: list[dict[str, str]], vva: li
                     guide_share_24000_100=f"{f(arc, 'cage_guide_power_W') - f(v, 'cage_guide_power_W'):.1f}",
                     v_guide_24000_100=f"{f(v, 'cage_guide_power_W'):.1f}",
                     arc_guide_24000_100=f"{f(arc, 'cage_guide_power_W'):.1f}")
-        long_arc = next((r for r in validation if r["case"].startswith("arc_n24000_W100")), None)
-        if long_arc is not None:
-            lt = f(long_arc, "long_total_W")
-            vals.update(arc_long_total=f"{lt:.1f}",
-                        arc_long_window=(f"{f(long_arc, 'long_window_t0_s'):.2f}–"
-                                         f"{f(long_arc, 'long_window_t1_s'):.0f} s"),
-                        arc_study_vs_long=f"{(lt / f(arc, 'total_power_W') - 1) * 100:+.0f} %")
     return vals
 
 
@@ -228,7 +266,20 @@ def main(argv: list[str] | None = None) -> int:
     if (a.data / "stable_stage_validation.csv").is_file():
         validation = read(a.data / "stable_stage_validation.csv")
         page = replace_block(page, "stable_stage_validation", validation_table(validation))
-    page = fill_values(page, prose_values(o100, o900, vva, validation))
+    vals = prose_values(o100, o900, vva)
+    long_arc = next((r for r in validation if r["case"].startswith("arc_n24000_W100")), None)
+    if long_arc is not None:
+        vals["arc_long_total"] = f"{f(long_arc, 'long_total_W'):.1f}"
+    studies = [read(a.data / f"{n}.csv") for n in ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
+               if (a.data / f"{n}.csv").is_file()]
+    vals.update(study_facts(studies))
+    if (a.data / "engine_agreement.json").is_file():
+        agreement = json.loads((a.data / "engine_agreement.json").read_text(encoding="utf-8"))
+        page = replace_block(page, "engine_agreement", agreement_table(agreement))
+        vals.update(agreement_cases=f"{agreement['cases_paired']}",
+                    agreement_converged=f"{agreement['converged_both']}",
+                    agreement_exceptions=agreement_exceptions(read(a.data / "engine_agreement.csv")))
+    page = fill_values(page, vals)
     if a.check:
         if page != a.page.read_text():
             print(f"results_tables.py: {a.page} is not what the CSVs give: run scripts/results_tables.py",

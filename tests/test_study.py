@@ -178,8 +178,8 @@ def test_builders_counts_options_and_errors(monkeypatch):
                        extra_overrides={"geometry__n_rollers": 6})[0]
     assert s.run_options == {**st.DEFAULT_RUN_OPTIONS, "t_max": 0.25}
     assert s.overrides["geometry__n_rollers"] == 6 and s.case_id.endswith("_z6")
-    s.run_options["engine"] = "ode"
-    assert st.DEFAULT_RUN_OPTIONS["engine"] == "exudyn"
+    s.run_options["engine"] = "exudyn"
+    assert st.DEFAULT_RUN_OPTIONS["engine"] == "ode"  # studies run on the twin (tests/test_engine_agreement.py)
     monkeypatch.setitem(st.DEFAULT_RUN_OPTIONS, "step", 1e-6)
     assert st.orthogonal(100.0)[0].run_options["step"] == 1e-6
     # bad input

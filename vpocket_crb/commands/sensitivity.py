@@ -23,6 +23,7 @@ import sys
 from pathlib import Path
 
 from vpocket_crb.models import uncertainty as uq
+from vpocket_crb.models.defaults import STUDY_ENGINE
 from vpocket_crb.models.parameters import ParameterError
 
 PROG = "vpocket-crb sensitivity"
@@ -43,7 +44,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--samples", type=int, help="Latin hypercube size per point for the bands [64]")
     ap.add_argument("--scenario-samples", type=int, help="parameter samples of optimum, conclusions, regime [16]")
     ap.add_argument("--seed", type=int, default=1, help="seed of every sampler [1]")
-    ap.add_argument("--engine", choices=["exudyn", "ode"], default="ode",
+    ap.add_argument("--engine", choices=["exudyn", "ode"], default=STUDY_ENGINE,
                     help="dynamics engine of every case [ode: the cross-checked twin, several times cheaper]")
     ap.add_argument("--t-max", type=float, help="upper bound of simulated time per case / s")
     ap.add_argument("--spec", type=Path, help="another uncertainty specification TOML")

@@ -1,0 +1,110 @@
+"""The ODE twin and the Exudyn model give the same stable-stage means within their standard errors.
+
+The studies run on the twin (models.defaults.STUDY_ENGINE); these tests are what entitles them to:
+the comparison's arithmetic against hand numbers, two cases run live in both engines from one
+start, and the committed comparison of the whole paper study (docs/data/engine_agreement.csv)
+recomputed from the two committed sets of study tables.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import pytest
+from vpocket_crb.models import engine_agreement as ea
+from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.study import read_csv
+
+DATA = Path(__file__).resolve().parents[1] / "docs" / "data"
+STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
+
+
+def _row(case: str, engine: str, total: float, se: float, converged: bool = True) -> dict:
+    row = {"study": "load", "case_id": case, "engine": engine, "converged": converged}
+    for _, mean, err in ea.QUANTITIES:
+        row[mean], row[err] = total, se
+    return row
+
+
+def test_pairs_cases_and_scales_the_difference_by_the_combined_error():
+    ode = [_row("a", "ode", 103.0, 3.0), _row("b", "ode", 50.0, 0.0), _row("only_ode", "ode", 1.0, 1.0)]
+    exu = [_row("a", "exudyn", 99.0, 4.0), _row("b", "exudyn", 50.0, 0.0), _row("only_exudyn", "exudyn", 1.0, 1.0)]
+    rows = ea.compare_rows(ode, exu)
+    assert [r["case_id"] for r in rows] == ["a", "b"]
+    a = rows[0]
+    assert a["total_power_z"] == pytest.approx(4.0 / 5.0, rel=1e-15)  # (103 - 99) / hypot(3, 4)
+    assert a["cage_speed_diff_rel"] == pytest.approx(4.0 / 99.0, rel=1e-15)
+    assert math.isnan(rows[1]["total_power_z"])  # no error on either side: no z
+    with pytest.raises(ValueError, match="expected 'ode' / 'exudyn'"):
+        ea.compare_rows(exu, ode)
+
+
+def test_summary_counts_only_cases_both_engines_call_converged():
+    ode = [_row("a", "ode", 103.0, 3.0), _row("b", "ode", 200.0, 1.0, converged=False)]
+    exu = [_row("a", "exudyn", 99.0, 4.0), _row("b", "exudyn", 100.0, 1.0)]
+    s = ea.agreement_summary(ea.compare_rows(ode, exu))["total_power"]
+    assert (s["cases"], s["max_abs_z"], s["within_2"]) == (1, pytest.approx(0.8), 1.0)
+
+
+@pytest.mark.parametrize("overrides", [
+    {"operating__radial_load": 900.0},  # the optimised V pocket at the critical load
+    {"pocket__shape": "arc", "operating__inner_speed_rpm": 12000.0},  # the conformal film
+], ids=["v40_50_900N", "arc_12000rpm"])
+def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
+    """One balanced start, then each engine to its own converged stable stage: every compared mean
+    agrees within 3 combined standard errors or 1 % (models.engine_agreement.agrees).  The
+    trajectories part after some 50 ms, so most of each 100 ms window is an independent sample."""
+    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.steady_start import balanced_start
+    from vpocket_crb.models.study import make_spec, row_from_summary
+
+    spec = make_spec("live", overrides)
+    start = balanced_start(BearingParams().replace(**overrides))
+    rows = {}
+    for engine in ("ode", "exudyn"):
+        s, arr, _ = run_case(BearingParams().replace(**overrides), engine=engine, state=(start.q0, start.v0),
+                             sensors=False)
+        assert s["stable_converged"], s["stable_stage"]
+        rows[engine] = row_from_summary(spec, s, arr)
+    (cmp,) = ea.compare_rows([rows["ode"]], [rows["exudyn"]])
+    print({name: (round(cmp[f"{name}_z"], 2), f'{cmp[f"{name}_diff_rel"]:.1e}') for name, _, _ in ea.QUANTITIES})
+    for name, _, _ in ea.QUANTITIES:
+        z, d = cmp[f"{name}_z"], cmp[f"{name}_diff_rel"]
+        assert ea.agrees(z, d), (name, z, d, cmp[f"{name}_ode"], cmp[f"{name}_exudyn"])
+    # and each engine's energy audit closes (the comparison is not of two runs broken alike)
+    for r in rows.values():
+        assert abs(r["energy_residual"]) < 1e-3
+
+
+def _committed_rows(folder: Path) -> list[dict]:
+    return [r for s in STUDIES for r in read_csv(folder / f"{s}.csv")]
+
+
+def test_committed_comparison_is_the_committed_tables_and_holds_its_claim():
+    """docs/data/engine_agreement.csv is recomputed from the study tables (ODE twin, docs/data/) and
+    the Exudyn tables (docs/data/exudyn_study/).  As docs/results.md states: in every case converged in
+    both engines the totals agree within 3 combined standard errors, and each component and the cage
+    speed agree (within 3 combined standard errors or 1 %) in all but a few cases, which the page lists."""
+    ode, exu = _committed_rows(DATA), _committed_rows(DATA / "exudyn_study")
+    assert {r["engine"] for r in ode} == {"ode"} and {r["engine"] for r in exu} == {"exudyn"}
+    fresh = {r["case_id"]: r for r in ea.compare_rows(ode, exu)}
+    with open(DATA / "engine_agreement.csv", newline="", encoding="utf-8") as fh:
+        stored = list(csv.DictReader(fh))
+    assert sorted(r["case_id"] for r in stored) == sorted(fresh)
+    for r in stored:
+        f = fresh[r["case_id"]]
+        for name, _, _ in ea.QUANTITIES:
+            z = float(r[f"{name}_z"]) if r[f"{name}_z"] else math.nan
+            assert z == pytest.approx(f[f"{name}_z"], rel=1e-5, abs=1e-6, nan_ok=True), (r["case_id"], name)
+    summary = json.loads((DATA / "engine_agreement.json").read_text(encoding="utf-8"))
+    both = [f for f in fresh.values() if f["converged_ode"] and f["converged_exudyn"]]
+    assert summary["converged_both"] == len(both) >= 0.9 * len(fresh)
+    totals = ("total_power", "dissipated_total")
+    for name in totals:  # the studies' result: every case within 3 standard errors, no floor needed
+        assert max(abs(f[f"{name}_z"]) for f in both) <= ea.Z_LIMIT, name
+    for name, _, _ in ea.QUANTITIES:  # components and cage speed: the exceptions results.md lists are few
+        agree = [ea.agrees(f[f"{name}_z"], f[f"{name}_diff_rel"]) for f in both]
+        assert sum(agree) >= 0.97 * len(both), (name, len(both) - sum(agree))
