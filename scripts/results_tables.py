@@ -155,12 +155,16 @@ def replace_block(page: str, name: str, body: str) -> str:
     return pat.sub(lambda m: m.group(1) + body + "\n" + m.group(2), page)
 
 
+LONG_RUN_S = 0.2  # s; a stable-stage run longer than this is one the error, not the shortest window, set
+
+
 def study_facts(studies: list[list[dict[str, str]]]) -> dict[str, str]:
     """Counts and ranges over the distinct cases of the stable-stage study CSVs."""
     cases = {r["case_id"]: r for rows in studies for r in rows}
     rows = list(cases.values())
     conv = [r for r in rows if r["converged"] == "True"]
     sim = [f(r, "simulated_s") for r in conv]
+    sims = [f(r, "simulated_s") for r in rows]
     open_ = [f"{r['case_id']} (total {f(r, 'total_power_W'):.1f} ± {f(r, 'total_power_se_W'):.1f} W, "
              f"{100 * f(r, 'total_power_se_W') / f(r, 'total_power_W'):.2f} %; cage speed ± "
              f"{100 * f(r, 'cage_speed_se_rad_s') / f(r, 'cage_speed_rad_s'):.3f} %)"
@@ -169,7 +173,10 @@ def study_facts(studies: list[list[dict[str, str]]]) -> dict[str, str]:
             "study_not_converged": ", ".join(open_) if open_ else "none",
             "study_simulated_ms": f"{min(sim) * 1e3:.0f}–{max(sim) * 1e3:.0f} ms",
             "study_engines": ", ".join(sorted({r["engine"] for r in rows})),
-            "study_max_residual": f"{max(abs(f(r, 'energy_residual')) for r in rows):.1e}"}
+            "study_max_residual": f"{max(abs(f(r, 'energy_residual')) for r in rows):.1e}",
+            "study_simulated_total": f"{sum(sims):.1f} s",
+            "study_long_cases": f"{sum(t > LONG_RUN_S for t in sims)}",
+            "study_long_share": f"{100 * sum(t for t in sims if t > LONG_RUN_S) / sum(sims):.0f} %"}
 
 
 def agreement_table(summary: dict) -> str:

@@ -27,7 +27,8 @@ a subprocess: its wall time, its peak resident memory and its stable-stage power
 docs/data/reference_default.json (two 5 s runs from above and below, scripts/reference_run.py).
 The full-study estimate adds, over the cases of the committed study tables (docs/data/*.csv,
 each case once), the default case's balanced-start simulated time at the ODE's cost and the
-case's own measured window at the model's cost, per pocket shape, divided by two workers.
+case's own measured window at the cost of the engine its row names, per pocket shape, divided by
+two workers.
 Writes DIR/benchmark.json and prints a table.
 """
 
@@ -141,8 +142,8 @@ def study_estimate(cpu_ms: dict[str, float], step: float, start_simulated_s: flo
     for row in cases.values():
         arc = row["pocket"] == "arc"
         ode = cpu_ms["ode_arc" if arc else "ode"]
-        model = cpu_ms["model_arc" if arc else "model"]
-        total += start_simulated_s / start_step * ode * 1e-3 + float(row["simulated_s"]) / step * model * 1e-3
+        window = ode if row.get("engine") == "ode" else cpu_ms["model_arc" if arc else "model"]  # the row's engine
+        total += start_simulated_s / start_step * ode * 1e-3 + float(row["simulated_s"]) / step * window * 1e-3
     return {"cases": len(cases), "tables": list(STUDY_TABLES), "workers": workers,
             "start_simulated_s_per_case": start_simulated_s, "cpu_s_all_cases": total,
             "estimated_wall_s": total / workers,
@@ -155,8 +156,10 @@ def full_study(out: Path, workers: int = 2) -> dict:
            "--workers", str(workers), "--quiet", "--no-plots"]
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    from vpocket_crb.models.study import DEFAULT_RUN_OPTIONS
+
     return {"command": " ".join(["python", "scripts/run_study.py"] + cmd[3:]), "wall_s": time.perf_counter() - t0,
-            "returncode": r.returncode}
+            "returncode": r.returncode, "engine": DEFAULT_RUN_OPTIONS["engine"]}
 
 
 def end_to_end(out: Path) -> dict:
