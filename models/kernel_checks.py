@@ -37,9 +37,11 @@ def _need(name: str, a: np.ndarray, shape: tuple[int, ...]) -> None:
 
 def check_ode_state(y: np.ndarray, par: np.ndarray, flag: np.ndarray | None = None) -> None:
     """Before ``models.ode_model._rk4_steps`` / ``_rhs``: y = [q (3N), v (3N), E (N_ACC)], N = z + 2."""
-    from .ode_model import N_ACC, Q_Z
+    from .ode_model import N_ACC, Q_Z, WS_STRIDE
 
     z = _rollers(par, Q_Z)
+    if z > WS_STRIDE:
+        raise ValueError(f"the ODE kernel takes at most {WS_STRIDE} rollers (its wall workspace), got {z}")
     _need("ODE state y", y, (2 * 3 * (z + 2) + N_ACC,))
     if flag is not None:
         _need("divergence flag", flag, (FLAG_LEN,))

@@ -53,6 +53,7 @@ from collections.abc import Callable
 
 import numba
 import numpy as np
+from numba.extending import register_jitable
 from vpocket_crb.contact_callbacks import laws, pocket_geometry
 from vpocket_crb.contact_callbacks.jit_cache import invalidate_stale_cache
 
@@ -182,6 +183,80 @@ def model_parameters(p: BearingParams, d: Derived, perturb: dict[str, float] | N
 
 
 # ---------------------------------------------------------------------------- kinematics
+# Workspace of the V-pocket walls: one float64 array of WS_ROWS rows of WS_STRIDE slots, allocated per
+# evaluation.  The roller loop stores each roller's pocket kinematics in the first rows; a second loop
+# over the rollers evaluates the open-wall film and forces of all four walls into the wall rows; a third
+# accumulates them in the original order (recomputing a wall in asperity contact in full).  Every row
+# offset is a compile-time constant, so LLVM vectorises the second loop (4 rollers per AVX2 instruction;
+# with offsets passed as arguments, or its stores in a helper, it does not); the arithmetic and the order
+# of the sums are those of a single loop over rollers and walls, so the results are the same to the last
+# bit (measured against that loop on states with open and closed walls, V and arc; the golden
+# regression, tests/test_golden.py, is unchanged).
+WS_STRIDE = 64  # slots per row: the largest roller count the kernel takes
+(WS_ST, WS_SR, WS_SDT, WS_SDR, WS_DW, WS_COS, WS_SIN, WS_DDX, WS_DDY, WS_V_IN, WS_V_OUT, WS_D_IN,
+ WS_D_OUT) = range(13)  # kinematics rows: pocket offset and rate (t, r), spin difference, frame, lever
+WS_WALL0 = 13  # first row of wall a; wall w's rows start at WS_WALL0 + WS_NOUT * w
+(WO_GAP, WO_FX, WO_FY, WO_M_ROLLER, WO_M_CAGE, WO_P_WALL, WO_FN, WO_FT, WO_U_SL) = range(9)
+WS_NOUT = 9
+WS_ROWS = WS_WALL0 + 4 * WS_NOUT
+# slot offsets of the kinematics rows and of each wall's output rows
+_K_ST, _K_SR, _K_SDT, _K_SDR, _K_DW = (k * WS_STRIDE for k in (WS_ST, WS_SR, WS_SDT, WS_SDR, WS_DW))
+_K_COS, _K_SIN, _K_DDX, _K_DDY = (k * WS_STRIDE for k in (WS_COS, WS_SIN, WS_DDX, WS_DDY))
+_K_V_IN, _K_V_OUT, _K_D_IN, _K_D_OUT = (k * WS_STRIDE for k in (WS_V_IN, WS_V_OUT, WS_D_IN, WS_D_OUT))
+_WA, _WB, _WC, _WD = ((WS_WALL0 + WS_NOUT * w) * WS_STRIDE for w in range(4))
+_O_GAP, _O_FX, _O_FY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in range(WS_NOUT))
+
+
+@register_jitable
+def _v_wall_kinematics(s_t, s_r, sd_t, sd_r, dw, m_t, m_r, sig, r):
+    """Gap, gap rate, sliding and entrainment speed at a flat wall with normal (m_t, m_r) of the
+    pocket frame, for a roller at offset (s_t, s_r) moving at (sd_t, sd_r) with spin difference
+    dw = w_roller - w_cage."""
+    gap = _flat_gap(s_t, s_r, m_t, m_r, sig)
+    gap_rate = -(sd_r * m_r + sd_t * m_t)
+    # pocket-frame tangent k = e_z x m:  (k_t, k_r) = (m_r, -m_t)... in (x', y') = (r, t)
+    # axes m = (m_r, m_t); e_z x m = (-m_t, m_r) in (x', y'), i.e. k_r = -m_t, k_t = m_r
+    k_r = -m_t
+    k_t = m_r
+    rel_t = sd_r * k_r + sd_t * k_t
+    u_sl = rel_t + dw * r  # roller surface relative to the wall surface
+    u_sum = dw * r - rel_t  # both surfaces relative to the contact point
+    return gap, gap_rate, u_sl, u_sum
+
+
+@register_jitable
+def _v_wall_forces(f_n, f_t, m_t, m_r, c, s, ddx, ddy, r, gap_rate, u_sl):
+    """Force (fx, fy) on the roller from a wall's normal and tangential force, its moments about the
+    roller and the cage centres, and the power of the pair -f . (roller point - cage point)."""
+    k_r = -m_t
+    k_t = m_r
+    # force on the roller, pocket frame (r, t) -> global
+    fr_ = -f_n * m_r - f_t * k_r
+    ft_ = -f_n * m_t - f_t * k_t
+    fx = c * fr_ - s * ft_
+    fy = s * fr_ + c * ft_
+    nx = c * m_r - s * m_t
+    ny = s * m_r + c * m_t
+    m_roller = (r * nx) * fy - (r * ny) * fx  # _apply(G, roller, fx, fy, r n)
+    m_cage = (ddx + r * nx) * (-fy) - (ddy + r * ny) * (-fx)  # _apply(G, cage, -f, d + r n)
+    # power of the pair = F . (roller point - cage point) in the rotating frame
+    p_pair = -f_n * (-gap_rate) - f_t * u_sl
+    return fx, fy, m_roller, m_cage, p_pair
+
+
+@register_jitable
+def _v_wall_open(s_t, s_r, sd_t, sd_r, dw, c, s, ddx, ddy, m_t, m_r, sig, dcl, eta, r, length, kcou):
+    """The wall with normal (m_t, m_r) for a roller with no asperity contact there (gap >= dcl): the
+    film alone, ``laws.pocket_force`` with F_c = 0, as (gap, fx, fy, m_roller, m_cage, p_wall, f_n, f_t,
+    u_sl); for a wall in contact the values are discarded."""
+    gap, gap_rate, u_sl, u_sum = _v_wall_kinematics(s_t, s_r, sd_t, sd_r, dw, m_t, m_r, sig, r)
+    h_eff = np.maximum(gap, dcl)
+    f_n = 0.0 + laws.martin_load(eta, u_sum, r, length, h_eff)
+    f_t = laws.couette_shear(eta, length, r, h_eff, u_sl, kcou) + 0.0
+    fx, fy, m_roller, m_cage, p_pair = _v_wall_forces(f_n, f_t, m_t, m_r, c, s, ddx, ddy, r, gap_rate, u_sl)
+    return gap, fx, fy, m_roller, m_cage, -p_pair + 0.0 * gap_rate, f_n, f_t, u_sl
+
+
 @numba.njit(cache=True, inline="always")
 def _wx(w, lx, ly):
     """w e_z x l (planar angular velocity times a lever)."""
@@ -221,6 +296,7 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
     pen = par[Q_PEN]
     tsc = par[Q_TSCALE]
     G[:, :] = 0.0
+    W = np.empty(WS_ROWS * WS_STRIDE)
     e_in = 0.0
     e_out = 0.0
     e_pk = 0.0
@@ -275,10 +351,9 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         p_in = -(fx * rvx + fy * rvy) - fel * dlt_dot
         e_in += p_in
         s15i += abs(mu * fn * slip)
-        if do_rec:  # recorded only
-            v_el += _hertz_energy(dlt, Kr)
-        if dlt > pen:
-            _mark(flag, FLAG_OVER_LIMIT, j, C_INNER, t)
+        if do_rec:  # recorded only (added in loop C, in the original order)
+            W[_K_V_IN + j] = _hertz_energy(dlt, Kr)
+        W[_K_D_IN + j] = dlt
         if do_rec:
             rec[j, R_FN_IN] = fn
             rec[j, R_FT_IN] = mu * fn
@@ -303,10 +378,9 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         _apply(G, i, fx, fy, lrx, lry)
         e_out += -(fx * rvx + fy * rvy) - fel * dlt_dot
         s15o += abs(mu * fn * slip)
-        if do_rec:  # recorded only
-            v_el += _hertz_energy(dlt, Kr)
-        if dlt > pen:
-            _mark(flag, FLAG_OVER_LIMIT, j, C_OUTER, t)
+        if do_rec:  # recorded only (added in loop C, in the original order)
+            W[_K_V_OUT + j] = _hertz_energy(dlt, Kr)
+        W[_K_D_OUT + j] = dlt
         if do_rec:
             rec[j, R_FN_OUT] = fn
             rec[j, R_FT_OUT] = mu * fn
@@ -332,13 +406,94 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
         gvy = vr - vc - wdy
         sd_r = c * gvx + s * gvy
         sd_t = -s * gvx + c * gvy
+        W[_K_ST + j] = s_t
+        W[_K_SR + j] = s_r
+        W[_K_SDT + j] = sd_t
+        W[_K_SDR + j] = sd_r
+        W[_K_DW + j] = wr - wc
+        W[_K_COS + j] = c
+        W[_K_SIN + j] = s
+        W[_K_DDX + j] = ddx
+        W[_K_DDY + j] = ddy
+    # ---- V pocket: the four walls' open-film forces for every roller (vectorised, see WS_STRIDE)
+    if v_shape:
+        sig = par[Q_SIG]
+        eta = par[Q_ETA]
+        length = par[Q_L]
+        kcou = par[Q_KCOU]
+        for j in range(Z):
+            st = W[_K_ST + j]
+            sr = W[_K_SR + j]
+            sdt = W[_K_SDT + j]
+            sdr = W[_K_SDR + j]
+            dw = W[_K_DW + j]
+            c = W[_K_COS + j]
+            s = W[_K_SIN + j]
+            ddx = W[_K_DDX + j]
+            ddy = W[_K_DDY + j]
+            v = _v_wall_open(st, sr, sdt, sdr, dw, c, s, ddx, ddy, na, ra, sig, dcl, eta, r, length, kcou)
+            W[_WA + _O_GAP + j] = v[0]
+            W[_WA + _O_FX + j] = v[1]
+            W[_WA + _O_FY + j] = v[2]
+            W[_WA + _O_MR + j] = v[3]
+            W[_WA + _O_MC + j] = v[4]
+            W[_WA + _O_PW + j] = v[5]
+            W[_WA + _O_FN + j] = v[6]
+            W[_WA + _O_FT + j] = v[7]
+            W[_WA + _O_USL + j] = v[8]
+            v = _v_wall_open(st, sr, sdt, sdr, dw, c, s, ddx, ddy, nb, -rb, sig, dcl, eta, r, length, kcou)
+            W[_WB + _O_GAP + j] = v[0]
+            W[_WB + _O_FX + j] = v[1]
+            W[_WB + _O_FY + j] = v[2]
+            W[_WB + _O_MR + j] = v[3]
+            W[_WB + _O_MC + j] = v[4]
+            W[_WB + _O_PW + j] = v[5]
+            W[_WB + _O_FN + j] = v[6]
+            W[_WB + _O_FT + j] = v[7]
+            W[_WB + _O_USL + j] = v[8]
+            v = _v_wall_open(st, sr, sdt, sdr, dw, c, s, ddx, ddy, -na, ra, sig, dcl, eta, r, length, kcou)
+            W[_WC + _O_GAP + j] = v[0]
+            W[_WC + _O_FX + j] = v[1]
+            W[_WC + _O_FY + j] = v[2]
+            W[_WC + _O_MR + j] = v[3]
+            W[_WC + _O_MC + j] = v[4]
+            W[_WC + _O_PW + j] = v[5]
+            W[_WC + _O_FN + j] = v[6]
+            W[_WC + _O_FT + j] = v[7]
+            W[_WC + _O_USL + j] = v[8]
+            v = _v_wall_open(st, sr, sdt, sdr, dw, c, s, ddx, ddy, -nb, -rb, sig, dcl, eta, r, length, kcou)
+            W[_WD + _O_GAP + j] = v[0]
+            W[_WD + _O_FX + j] = v[1]
+            W[_WD + _O_FY + j] = v[2]
+            W[_WD + _O_MR + j] = v[3]
+            W[_WD + _O_MC + j] = v[4]
+            W[_WD + _O_PW + j] = v[5]
+            W[_WD + _O_FN + j] = v[6]
+            W[_WD + _O_FT + j] = v[7]
+            W[_WD + _O_USL + j] = v[8]
+    # ---- loop C: per roller, in the original order: the raceways' energies and limits, the walls, drag
+    for i in range(1, Z + 1):
+        j = i - 1
+        ur, vr, wr = y[nq + 3 * i], y[nq + 3 * i + 1], y[nq + 3 * i + 2]
+        if do_rec:  # recorded only
+            v_el += W[_K_V_IN + j]
+        if W[_K_D_IN + j] > pen:
+            _mark(flag, FLAG_OVER_LIMIT, j, C_INNER, t)
+        if do_rec:  # recorded only
+            v_el += W[_K_V_OUT + j]
+        if W[_K_D_OUT + j] > pen:
+            _mark(flag, FLAG_OVER_LIMIT, j, C_OUTER, t)
+        s_t = W[_K_ST + j]
+        s_r = W[_K_SR + j]
+        sd_t = W[_K_SDT + j]
+        sd_r = W[_K_SDR + j]
+        c = W[_K_COS + j]
+        s = W[_K_SIN + j]
+        ddx = W[_K_DDX + j]
+        ddy = W[_K_DDY + j]
         gmin = 1.0
         p_pk = 0.0
         for iw in range(nwall):
-            ext_p = 0.0  # arc film: extents along +k / -k, gap slope and curvature
-            ext_m = 0.0
-            g_film = 0.0
-            c_film = 0.0
             if v_shape:
                 if iw == 0:
                     m_t, m_r = na, ra
@@ -348,42 +503,52 @@ def _rhs(t, y, par, dy, G, rec, grec, flag, do_rec):
                     m_t, m_r = -na, ra
                 else:
                     m_t, m_r = -nb, -rb
-                gap = _flat_gap(s_t, s_r, m_t, m_r, par[Q_SIG])
+                o = (WS_WALL0 + WS_NOUT * iw) * WS_STRIDE
+                gap = W[o + _O_GAP + j]
                 col = iw
-            else:
+                if gap >= dcl:  # open: the film of loop B
+                    fx = W[o + _O_FX + j]
+                    fy = W[o + _O_FY + j]
+                    m_roller = W[o + _O_MR + j]
+                    m_cage = W[o + _O_MC + j]
+                    p_w = W[o + _O_PW + j]
+                    f_n = W[o + _O_FN + j]
+                    f_t = W[o + _O_FT + j]
+                    u_sl = W[o + _O_USL + j]
+                else:  # asperity contact: the full law
+                    gap, gap_rate, u_sl, u_sum = _v_wall_kinematics(s_t, s_r, sd_t, sd_r, W[_K_DW + j], m_t, m_r,
+                                                                    par[Q_SIG], r)
+                    f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA], r,
+                                            par[Q_L], par[Q_MUN], par[Q_KCOU], par[Q_VREG])
+                    fx, fy, m_roller, m_cage, p_pair = _v_wall_forces(f_n, f_t, m_t, m_r, c, s, ddx, ddy, r,
+                                                                      gap_rate, u_sl)
+                    fel = _hertz_el(dcl - gap, Kp)
+                    p_w = -p_pair + fel * gap_rate
+            else:  # arc pocket: conformal film over the arc's extent
                 side = 1.0 - 2.0 * iw
                 gap, m_t, m_r, ext_p, ext_m, g_film, c_film = _arc_film(s_t, s_r, side, r, par[Q_SIG],
                                                                         par[Q_LIMO], par[Q_LIMI])
                 col = 2 * iw
-            gmin = min(gmin, gap)
-            # pocket-frame tangent k = e_z x m:  (k_t, k_r) = (m_r, -m_t)... in (x', y') = (r, t)
-            # axes m = (m_r, m_t); e_z x m = (-m_t, m_r) in (x', y'), i.e. k_r = -m_t, k_t = m_r
-            gap_rate = -(sd_r * m_r + sd_t * m_t)
-            k_r = -m_t
-            k_t = m_r
-            rel_t = sd_r * k_r + sd_t * k_t
-            u_sl = rel_t + (wr - wc) * r  # roller surface relative to the wall surface
-            u_sum = (wr - wc) * r - rel_t  # both surfaces relative to the contact point
-            if v_shape:
-                f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA], r,
-                                        par[Q_L], par[Q_MUN], par[Q_KCOU], par[Q_VREG])
-            else:  # conformal film over the arc's extent
+                gap_rate = -(sd_r * m_r + sd_t * m_t)
+                k_r = -m_t
+                k_t = m_r
+                rel_t = sd_r * k_r + sd_t * k_t
+                u_sl = rel_t + (wr - wc) * r  # roller surface relative to the wall surface
+                u_sum = (wr - wc) * r - rel_t  # both surfaces relative to the contact point
                 f_n, f_t, f_c = _arc_pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, par[Q_CP], par[Q_ETA],
                                             c_film, g_film, ext_p, ext_m, par[Q_L], par[Q_MUN],
                                             par[Q_KCOU], par[Q_VREG])
-            # force on the roller, pocket frame (r, t) -> global
-            fr_ = -f_n * m_r - f_t * k_r
-            ft_ = -f_n * m_t - f_t * k_t
-            fx = c * fr_ - s * ft_
-            fy = s * fr_ + c * ft_
-            nx = c * m_r - s * m_t
-            ny = s * m_r + c * m_t
-            _apply(G, i, fx, fy, r * nx, r * ny)
-            _apply(G, cage, -fx, -fy, ddx + r * nx, ddy + r * ny)
-            # power of the pair = F . (roller point - cage point) in the rotating frame
-            p_pair = -f_n * (-gap_rate) - f_t * u_sl
-            fel = _hertz_el(dcl - gap, Kp)
-            p_w = -p_pair + fel * gap_rate
+                fx, fy, m_roller, m_cage, p_pair = _v_wall_forces(f_n, f_t, m_t, m_r, c, s, ddx, ddy, r,
+                                                                  gap_rate, u_sl)
+                fel = _hertz_el(dcl - gap, Kp)
+                p_w = -p_pair + fel * gap_rate
+            gmin = min(gmin, gap)
+            G[i, 0] += fx
+            G[i, 1] += fy
+            G[i, 2] += m_roller
+            G[cage, 0] += -fx
+            G[cage, 1] += -fy
+            G[cage, 2] += m_cage
             p_pk += p_w
             s14 += 0.5 * (2.0 * r) * abs(wr) * abs(f_t)
             if do_rec:  # recorded only

@@ -45,6 +45,14 @@ def test_ode_entry_refuses_a_short_state():
     bad_par[0] = 2.5
     with pytest.raises(ValueError, match="not an integer"):
         check_ode_state(m.y, bad_par)
+    # more rollers than the V-wall workspace of the kernel holds (models.ode_model.WS_STRIDE)
+    from vpocket_crb.models.ode_model import WS_STRIDE
+
+    many = m.par.copy()
+    many[0] = WS_STRIDE + 1
+    y_many = np.zeros(2 * 3 * (WS_STRIDE + 3) + N_ACC)
+    with pytest.raises(ValueError, match=f"at most {WS_STRIDE} rollers"):
+        check_ode_state(y_many, many)
 
 
 def test_force_kernel_entry_refuses_wrong_buffers():
