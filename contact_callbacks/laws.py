@@ -278,20 +278,8 @@ def martin_load_fraction(theta_in, theta_out):
 
 
 @register_jitable
-def _film_t_closed(z):
-    """T(z) = arctan(sqrt z)/sqrt z, arctanh(sqrt -z)/sqrt -z for z < 0, at |zc| >= _Z_SERIES
-    (zc = z moved out of (-_Z_SERIES, _Z_SERIES), so that no 0/0 occurs).  Returns (T, zc)."""
-    zc = np.copysign(np.maximum(np.abs(z), _Z_SERIES), z)
-    y = np.sqrt(np.abs(zc))
-    wp = 0.5 * (1.0 + np.sign(zc))
-    return (wp * np.arctan(y) + (1.0 - wp) * np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
-
-
-@register_jitable
-def _film_tuv(z):
-    """T(z) = arctan(sqrt z)/sqrt z (arctanh(sqrt -z)/sqrt -z for z < 0), U = (1 - T)/z,
-    V = (1/3 - U)/z: analytic in z > -1; Taylor series (to z^10) for |z| < 0.03, closed form
-    beyond (relative error < 1e-13)."""
+def _film_t_series(z):
+    """T, U, V of ``_film_tuv`` as Taylor series in z (to z^10; for |z| < _Z_SERIES)."""
     ts = 0.0 * z
     us = 0.0 * z
     vs = 0.0 * z
@@ -299,11 +287,85 @@ def _film_tuv(z):
         ts = ts * (-z) + _T_SERIES[k]
         us = us * (-z) + _U_SERIES[k]
         vs = vs * (-z) + _V_SERIES[k]
-    tc, zc = _film_t_closed(z)
+    return ts, us, vs
+
+
+@register_jitable
+def _film_zc(z):
+    """z moved out of (-_Z_SERIES, _Z_SERIES), so that the closed forms meet no 0/0; its square root
+    |zc|^(1/2) and the sign weight (1: z > 0, arctan; 0: z < 0, arctanh)."""
+    zc = np.copysign(np.maximum(np.abs(z), _Z_SERIES), z)
+    return zc, np.sqrt(np.abs(zc)), 0.5 * (1.0 + np.sign(zc))
+
+
+@register_jitable
+def _film_uv_closed(tc, zc):
+    """U = (1 - T)/z and V = (1/3 - U)/z from the closed-form T."""
     uc = (1.0 - tc) / zc
-    vc = (1.0 / 3.0 - uc) / zc
+    return uc, (1.0 / 3.0 - uc) / zc
+
+
+def _film_t_closed(z):
+    """T(z) = arctan(sqrt z)/sqrt z, arctanh(sqrt -z)/sqrt -z for z < 0, at |zc| >= _Z_SERIES
+    (zc = z moved out of (-_Z_SERIES, _Z_SERIES), so that no 0/0 occurs).  Returns (T, zc)."""
+    zc, y, wp = _film_zc(z)
+    return (wp * np.arctan(y) + (1.0 - wp) * np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
+
+
+@overload(_film_t_closed)
+def _film_t_closed_compiled(z):
+    """In compiled scalar code one of arctan and arctanh (the other's weight is exactly 0, its value
+    finite), with the same value as the blend."""
+    if isinstance(z, types.Float):
+        def scalar(z):
+            zc, y, wp = _film_zc(z)
+            if wp == 1.0:
+                return (np.arctan(y) + 0.0) / y, zc
+            return (0.0 + np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
+        return scalar
+
+    def array(z):
+        zc, y, wp = _film_zc(z)
+        return (wp * np.arctan(y) + (1.0 - wp) * np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
+    return array
+
+
+def _film_tuv(z):
+    """T(z) = arctan(sqrt z)/sqrt z (arctanh(sqrt -z)/sqrt -z for z < 0), U = (1 - T)/z,
+    V = (1/3 - U)/z: analytic in z > -1; Taylor series (to z^10) for |z| < 0.03, closed form
+    beyond (relative error < 1e-13)."""
+    ts, us, vs = _film_t_series(z)
+    tc, zc = _film_t_closed(z)
+    uc, vc = _film_uv_closed(tc, zc)
     ws = 0.5 * (1.0 - np.sign(np.abs(z) - _Z_SERIES))
     return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
+
+
+@overload(_film_tuv)
+def _film_tuv_compiled(z):
+    """In compiled scalar code only the series or only the closed form (the weight of the other is
+    exactly 0, its value finite; at |z| = _Z_SERIES both, blended), with the same values as the blend."""
+    if isinstance(z, types.Float):
+        def scalar(z):
+            ws = 0.5 * (1.0 - np.sign(np.abs(z) - _Z_SERIES))
+            if ws == 1.0:
+                ts, us, vs = _film_t_series(z)
+                return ts + 0.0, us + 0.0, vs + 0.0
+            tc, zc = _film_t_closed(z)
+            uc, vc = _film_uv_closed(tc, zc)
+            if ws == 0.0:
+                return 0.0 + tc, 0.0 + uc, 0.0 + vc
+            ts, us, vs = _film_t_series(z)
+            return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
+        return scalar
+
+    def array(z):
+        ts, us, vs = _film_t_series(z)
+        tc, zc = _film_t_closed(z)
+        uc, vc = _film_uv_closed(tc, zc)
+        ws = 0.5 * (1.0 - np.sign(np.abs(z) - _Z_SERIES))
+        return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
+    return array
 
 
 @register_jitable
@@ -349,6 +411,46 @@ def _film_integrals(beta, gamma):
 
 
 @register_jitable
+def _film_common(u_sum, gap, curvature, span_plus, span_minus):
+    """The quantities both forms of ``_conformal_film`` need: c = curvature / 2, 1/b, the entrainment
+    weight (1: along +t), the inlet extent, the longer extent and the edge flag (1: one extent 0)."""
+    c = 0.5 * curvature
+    q = np.maximum(np.sqrt(np.maximum(c, 0.0) / gap), _FILM_SCALE_MIN)  # 1/b
+    w = 0.5 * (1.0 + np.sign(u_sum))  # 1: entrained along +t, inlet on the -t side
+    l_in = w * span_minus + (1.0 - w) * span_plus
+    l_e = np.maximum(span_plus, span_minus)
+    edge = 1.0 - np.sign(np.minimum(span_plus, span_minus))
+    return c, q, w, l_in, l_e, edge
+
+
+@register_jitable
+def _film_inside(gap, span_plus, span_minus, q, w, l_in):
+    """``_conformal_film`` inside the span: (load, shear integral) of the parabola h + c x^2."""
+    x_in = np.minimum(q * l_in, 1e150)
+    th_p = np.arctan(q * span_plus)
+    th_m = np.arctan(q * span_minus)
+    th_in = -(w * th_m + (1.0 - w) * th_p)
+    th_out = w * th_p + (1.0 - w) * th_m
+    ci = 1.0 / np.sqrt(1.0 + x_in * x_in)
+    # R_eq / h = 1 / (2 q^2 h^2)
+    load_in = (MARTIN_COEFFICIENT * _martin_integral_sc(th_in, -x_in * ci, ci, th_out) / MARTIN_INTEGRAL_INF
+               / (2.0 * q * q * gap * gap))
+    shear_in = (th_p + th_m) / (q * gap)
+    return load_in, shear_in
+
+
+@register_jitable
+def _film_edge(gap, slope, c, l_in, l_e):
+    """``_conformal_film`` at the wall's end: (load, shear integral) of h + g x + c x^2 over L_e."""
+    beta = slope * l_e / gap
+    gamma = np.maximum(c * l_e * l_e / gap, -(1.0 + beta) * (1.0 - 1e-9))  # keeps Q(1) > 0
+    k1, k2, k3, n2, n3 = _film_integrals(beta, gamma)
+    lh = l_e / gap
+    load_e = l_in / l_e * _LOAD_NORM * 6.0 * lh * lh * (n2 - k2 / k3 * n3)
+    shear_e = lh * k1
+    return load_e, shear_e
+
+
 def _conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus):
     """Load W / (eta |u1 + u2| l) and shear integral Int dx / h of the conformal film.
 
@@ -362,31 +464,34 @@ def _conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus):
     = 6 (L_e/h)^2 (N2 - H_m N3), H_m = K2/K3, scaled by 2.45/(12 Pi_inf) like the parabola
     (``_film_integrals``); entrained away from it (L_in = 0) the film is divergent: W = 0.  For
     g = 0 both forms coincide (to round-off), so the law is continuous at the span limit."""
-    c = 0.5 * curvature
-    q = np.maximum(np.sqrt(np.maximum(c, 0.0) / gap), _FILM_SCALE_MIN)  # 1/b
-    w = 0.5 * (1.0 + np.sign(u_sum))  # 1: entrained along +t, inlet on the -t side
-    l_in = w * span_minus + (1.0 - w) * span_plus
-    x_in = np.minimum(q * l_in, 1e150)
-    th_p = np.arctan(q * span_plus)
-    th_m = np.arctan(q * span_minus)
-    th_in = -(w * th_m + (1.0 - w) * th_p)
-    th_out = w * th_p + (1.0 - w) * th_m
-    ci = 1.0 / np.sqrt(1.0 + x_in * x_in)
-    # R_eq / h = 1 / (2 q^2 h^2)
-    load_in = (MARTIN_COEFFICIENT * _martin_integral_sc(th_in, -x_in * ci, ci, th_out) / MARTIN_INTEGRAL_INF
-               / (2.0 * q * q * gap * gap))
-    shear_in = (th_p + th_m) / (q * gap)
-    # edge case
-    l_e = np.maximum(span_plus, span_minus)
-    edge = 1.0 - np.sign(np.minimum(span_plus, span_minus))
-    beta = slope * l_e / gap
-    gamma = np.maximum(c * l_e * l_e / gap, -(1.0 + beta) * (1.0 - 1e-9))  # keeps Q(1) > 0
-    k1, k2, k3, n2, n3 = _film_integrals(beta, gamma)
-    lh = l_e / gap
-    load_e = l_in / l_e * _LOAD_NORM * 6.0 * lh * lh * (n2 - k2 / k3 * n3)
-    shear_e = lh * k1
+    c, q, w, l_in, l_e, edge = _film_common(u_sum, gap, curvature, span_plus, span_minus)
+    load_in, shear_in = _film_inside(gap, span_plus, span_minus, q, w, l_in)
+    load_e, shear_e = _film_edge(gap, slope, c, l_in, l_e)
     return (np.maximum((1.0 - edge) * load_in + edge * load_e, 0.0),
             (1.0 - edge) * shear_in + edge * shear_e)
+
+
+@overload(_conformal_film)
+def _conformal_film_compiled(u_sum, gap, curvature, slope, span_plus, span_minus):
+    """In compiled scalar code only the form that applies (inside the span or at the wall's end), with
+    the same values as the blend of both (the other form's weight is exactly 0 and its value finite)."""
+    if isinstance(u_sum, types.Float):
+        def scalar(u_sum, gap, curvature, slope, span_plus, span_minus):
+            c, q, w, l_in, l_e, edge = _film_common(u_sum, gap, curvature, span_plus, span_minus)
+            if edge == 0.0:
+                load_in, shear_in = _film_inside(gap, span_plus, span_minus, q, w, l_in)
+                return np.maximum(load_in + 0.0, 0.0), shear_in + 0.0
+            load_e, shear_e = _film_edge(gap, slope, c, l_in, l_e)
+            return np.maximum(0.0 + load_e, 0.0), 0.0 + shear_e
+        return scalar
+
+    def array(u_sum, gap, curvature, slope, span_plus, span_minus):
+        c, q, w, l_in, l_e, edge = _film_common(u_sum, gap, curvature, span_plus, span_minus)
+        load_in, shear_in = _film_inside(gap, span_plus, span_minus, q, w, l_in)
+        load_e, shear_e = _film_edge(gap, slope, c, l_in, l_e)
+        return (np.maximum((1.0 - edge) * load_in + edge * load_e, 0.0),
+                (1.0 - edge) * shear_in + edge * shear_e)
+    return array
 
 
 @register_jitable

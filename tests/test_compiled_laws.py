@@ -45,3 +45,38 @@ def test_compiled_scaled_sign_matches_numpy():
             assert pw == laws.positive_power(f, 1.5)
     # |scaled_sign| < |force|, the regularisation: u = v_reg gives 1/sqrt(2)
     assert _compiled_sign(2.0, 0.01, 0.01)[0] == pytest.approx(2.0 / np.sqrt(2.0), rel=1e-15)
+
+
+@numba.njit
+def _compiled_film(u_sum, gap, curvature, slope, span_plus, span_minus):
+    return laws._conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus)
+
+
+@numba.njit
+def _compiled_tuv(z):
+    return laws._film_tuv(z)
+
+
+def test_compiled_conformal_film_evaluates_one_form_with_the_blend_s_values():
+    """The compiled scalar film evaluates only the form that applies (inside the span or at the wall's
+    end; series or closed T, U, V; arctan or arctanh); the numpy form blends both with weights 0 and 1.
+    Both give the same numbers, to the bit, on either side of every switch and on it."""
+    cases = []
+    for span_p, span_m in ((4e-3, 3e-3), (0.0, 5e-3), (6e-3, 0.0), (1e-9, 2e-3)):  # inside, edges, nearly edge
+        for slope in (0.0, 2e-3, 5e-2):
+            for curv in (0.0, 1.0, 25.0, 400.0):  # uniform film up to a tight conformal one, 1/m
+                for gap in (2.5e-6, 8e-6, 4e-5):
+                    for u in (-3.0, 0.0, 2.0):
+                        cases.append((u, gap, curv, slope, span_p, span_m))
+    for args in cases:
+        got = _compiled_film(*args)
+        want = laws._conformal_film(*(np.float64(a) for a in args))
+        assert got[0] == want[0] and got[1] == want[1], args
+    # T, U, V: series below |z| = 0.03, closed form above (arctan for z > 0, arctanh below), blend at it
+    for z in (-0.9, -0.5, -0.0300001, -0.03, -0.01, 0.0, 0.02, 0.03, 0.0300001, 0.7, 40.0):
+        got = _compiled_tuv(z)
+        want = laws._film_tuv(np.float64(z))
+        assert got == tuple(float(w) for w in want), z
+    # and the closed form is what the definition says: T(z) = arctan(sqrt z)/sqrt z
+    assert _compiled_tuv(0.7)[0] == pytest.approx(np.arctan(np.sqrt(0.7)) / np.sqrt(0.7), rel=1e-15)
+    assert _compiled_tuv(-0.5)[0] == pytest.approx(np.arctanh(np.sqrt(0.5)) / np.sqrt(0.5), rel=1e-15)
