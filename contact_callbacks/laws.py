@@ -369,15 +369,9 @@ def _film_tuv_compiled(z):
 
 
 @register_jitable
-def _film_integrals(beta, gamma):
-    """K_n = Int_0^1 dxi / Q^n (n = 1, 2, 3) and N_n = Int_0^1 xi dxi / Q^n (n = 2, 3) of
-    Q = 1 + beta xi + gamma xi^2 (beta >= 0, Q > 0 on [0, 1]).  With P = 2 + beta,
-    Q1 = 1 + beta + gamma, D = 4 gamma - beta^2, z = D / P^2:  K1 = 2 T(z) / P, and from the
-    reduction n D K_{n+1} = [(2 gamma xi + beta)/Q^n]_0^1 + 2 (2n - 1) gamma K_n,
-    n D N_{n+1} = 2 - (beta + 2)/Q1^n - (2n - 1) beta K_n; near D = 0 the same integrals in
-    the regular form (T = 1 - z U, U = 1/3 - z V):
-      K2 = (2 + beta + gamma)/(Q1 P) - 4 gamma U / P^3,      K3 = R3 + 12 gamma^2 V / P^5,
-      N2 = 1/(P Q1) + 2 beta U / P^3,                        N3 = R4 - 6 beta gamma V / P^5."""
+def _film_integrals_shared(beta, gamma):
+    """P = 2 + beta, Q1 = 1 + beta + gamma, D = 4 gamma - beta^2, P^2, P^3, P^5, T, U, V at z = D/P^2 and
+    K1 = 2 T / P: what both forms of ``_film_integrals`` use."""
     bb = beta * beta
     p = 2.0 + beta
     q1 = 1.0 + beta + gamma
@@ -387,7 +381,12 @@ def _film_integrals(beta, gamma):
     p5 = p3 * p2
     t, u, v = _film_tuv(d / p2)
     k1 = 2.0 * t / p
-    # regular form
+    return bb, p, q1, d, p2, p3, p5, u, v, k1
+
+
+@register_jitable
+def _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v):
+    """K2, K3, N2, N3 in the regular form (near D = 0)."""
     den = 2.0 * p3 * q1 * q1
     gg = gamma * gamma
     r3 = (bb * bb + 2.0 * bb * beta * gamma + 8.0 * bb * beta + bb * gg + 12.0 * bb * gamma + 24.0 * bb
@@ -399,15 +398,64 @@ def _film_integrals(beta, gamma):
     k3_r = r3 + 12.0 * gg * v / p5
     n2_r = 1.0 / (p * q1) + 2.0 * beta * u / p3
     n3_r = r4 - 6.0 * beta * gamma * v / p5
-    # reduction (|z| >= 0.5; evaluated at a safe D elsewhere and discarded)
+    return k2_r, k3_r, n2_r, n3_r
+
+
+@register_jitable
+def _film_integrals_reduction(beta, gamma, p, q1, d, p2, k1):
+    """K2, K3, N2, N3 by the reduction formulas (|z| >= 0.5; evaluated at a safe D elsewhere)."""
     ds = np.copysign(np.maximum(np.abs(d), _Z_REGULAR * p2), d)
     k2_s = ((2.0 * gamma + beta) / q1 - beta + 2.0 * gamma * k1) / ds
     k3_s = ((2.0 * gamma + beta) / (q1 * q1) - beta + 6.0 * gamma * k2_s) / (2.0 * ds)
     n2_s = (2.0 - p / q1 - beta * k1) / ds
     n3_s = (2.0 - p / (q1 * q1) - 3.0 * beta * k2_s) / (2.0 * ds)
+    return k2_s, k3_s, n2_s, n3_s
+
+
+def _film_integrals(beta, gamma):
+    """K_n = Int_0^1 dxi / Q^n (n = 1, 2, 3) and N_n = Int_0^1 xi dxi / Q^n (n = 2, 3) of
+    Q = 1 + beta xi + gamma xi^2 (beta >= 0, Q > 0 on [0, 1]).  With P = 2 + beta,
+    Q1 = 1 + beta + gamma, D = 4 gamma - beta^2, z = D / P^2:  K1 = 2 T(z) / P, and from the
+    reduction n D K_{n+1} = [(2 gamma xi + beta)/Q^n]_0^1 + 2 (2n - 1) gamma K_n,
+    n D N_{n+1} = 2 - (beta + 2)/Q1^n - (2n - 1) beta K_n; near D = 0 the same integrals in
+    the regular form (T = 1 - z U, U = 1/3 - z V):
+      K2 = (2 + beta + gamma)/(Q1 P) - 4 gamma U / P^3,      K3 = R3 + 12 gamma^2 V / P^5,
+      N2 = 1/(P Q1) + 2 beta U / P^3,                        N3 = R4 - 6 beta gamma V / P^5."""
+    bb, p, q1, d, p2, p3, p5, u, v, k1 = _film_integrals_shared(beta, gamma)
+    k2_r, k3_r, n2_r, n3_r = _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v)
+    k2_s, k3_s, n2_s, n3_s = _film_integrals_reduction(beta, gamma, p, q1, d, p2, k1)
     w = 0.5 * (1.0 - np.sign(np.abs(d) - _Z_REGULAR * p2))
     return (k1, w * k2_r + (1.0 - w) * k2_s, w * k3_r + (1.0 - w) * k3_s,
             w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
+
+
+@overload(_film_integrals)
+def _film_integrals_compiled(beta, gamma):
+    """In compiled scalar code only the regular or only the reduction form (both, blended, on the
+    switch), with the same values as the blend."""
+    if isinstance(beta, types.Float):
+        def scalar(beta, gamma):
+            bb, p, q1, d, p2, p3, p5, u, v, k1 = _film_integrals_shared(beta, gamma)
+            w = 0.5 * (1.0 - np.sign(np.abs(d) - _Z_REGULAR * p2))
+            if w == 1.0:
+                k2_r, k3_r, n2_r, n3_r = _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v)
+                return k1, k2_r + 0.0, k3_r + 0.0, n2_r + 0.0, n3_r + 0.0
+            k2_s, k3_s, n2_s, n3_s = _film_integrals_reduction(beta, gamma, p, q1, d, p2, k1)
+            if w == 0.0:
+                return k1, 0.0 + k2_s, 0.0 + k3_s, 0.0 + n2_s, 0.0 + n3_s
+            k2_r, k3_r, n2_r, n3_r = _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v)
+            return (k1, w * k2_r + (1.0 - w) * k2_s, w * k3_r + (1.0 - w) * k3_s,
+                    w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
+        return scalar
+
+    def array(beta, gamma):
+        bb, p, q1, d, p2, p3, p5, u, v, k1 = _film_integrals_shared(beta, gamma)
+        k2_r, k3_r, n2_r, n3_r = _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v)
+        k2_s, k3_s, n2_s, n3_s = _film_integrals_reduction(beta, gamma, p, q1, d, p2, k1)
+        w = 0.5 * (1.0 - np.sign(np.abs(d) - _Z_REGULAR * p2))
+        return (k1, w * k2_r + (1.0 - w) * k2_s, w * k3_r + (1.0 - w) * k3_s,
+                w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
+    return array
 
 
 @register_jitable

@@ -80,3 +80,22 @@ def test_compiled_conformal_film_evaluates_one_form_with_the_blend_s_values():
     # and the closed form is what the definition says: T(z) = arctan(sqrt z)/sqrt z
     assert _compiled_tuv(0.7)[0] == pytest.approx(np.arctan(np.sqrt(0.7)) / np.sqrt(0.7), rel=1e-15)
     assert _compiled_tuv(-0.5)[0] == pytest.approx(np.arctanh(np.sqrt(0.5)) / np.sqrt(0.5), rel=1e-15)
+
+
+@numba.njit
+def _compiled_integrals(beta, gamma):
+    return laws._film_integrals(beta, gamma)
+
+
+def test_compiled_film_integrals_match_the_blend_on_both_sides_of_the_switch():
+    """K1..N3 by the regular form (|D| < P^2 / 2) or the reduction (beyond), compiled one at a time,
+    equal the numpy form that blends both, to the bit; and K1 = Int dxi / Q by quadrature."""
+    for beta in (0.0, 0.3, 2.0):
+        p2 = (2.0 + beta) ** 2
+        for gamma in (-0.2, 0.0, 0.05, 1.0, 30.0, (beta * beta + 0.5 * p2) / 4.0):  # the last: |D| = P^2 / 2
+            got = _compiled_integrals(beta, gamma)
+            want = laws._film_integrals(np.float64(beta), np.float64(gamma))
+            assert got == tuple(float(w) for w in want), (beta, gamma)
+            xi = np.linspace(0.0, 1.0, 20001)
+            q = 1.0 + beta * xi + gamma * xi * xi
+            assert got[0] == pytest.approx(np.trapezoid(1.0 / q, xi), rel=1e-8)
