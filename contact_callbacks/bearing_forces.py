@@ -20,6 +20,7 @@ import math
 
 import numba
 import numpy as np
+from numba.extending import register_jitable
 
 from . import laws, pocket_geometry
 from .jit_cache import invalidate_stale_cache
@@ -141,6 +142,76 @@ def _cross(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
+# Workspace of the V-pocket walls (one float64 array of WS_ROWS x WS_STRIDE, allocated per call): the
+# roller loop stores each roller's pocket kinematics; a second loop over the rollers evaluates the
+# open-wall film and forces of the four walls (constant row offsets, so LLVM vectorises it); a third
+# adds them up in the order of a single loop, recomputing a wall in asperity contact in full.  Same
+# arithmetic, same order of the sums: the same forces to the last bit.  models/ode_model.py does the
+# same in its own frames.
+WS_STRIDE = 64  # slots per row: the largest roller count the kernel takes
+(WS_ST, WS_SR, WS_ERX, WS_ERY, WS_X, WS_Y, WS_VX, WS_VY, WS_W, WS_FX, WS_FY, WS_M, WS_V_EL_IN, WS_V_EL_OUT,
+ WS_D_IN, WS_D_OUT) = range(16)  # per-roller rows
+WS_WALL0 = 16  # first row of wall a; wall w's rows start at WS_WALL0 + WS_NOUT * w
+(WO_GAP, WO_GX, WO_GY, WO_M_ROLLER, WO_M_CAGE, WO_P_WALL, WO_FN, WO_FT, WO_U_SL) = range(9)
+WS_NOUT = 9
+WS_ROWS = WS_WALL0 + 4 * WS_NOUT
+_K_ST, _K_SR, _K_ERX, _K_ERY, _K_X, _K_Y, _K_VX, _K_VY, _K_W = (
+    k * WS_STRIDE for k in (WS_ST, WS_SR, WS_ERX, WS_ERY, WS_X, WS_Y, WS_VX, WS_VY, WS_W))
+_K_FX, _K_FY, _K_M = (k * WS_STRIDE for k in (WS_FX, WS_FY, WS_M))
+_K_V_IN, _K_V_OUT, _K_D_IN, _K_D_OUT = (k * WS_STRIDE for k in (WS_V_EL_IN, WS_V_EL_OUT, WS_D_IN, WS_D_OUT))
+_WA, _WB, _WC, _WD = ((WS_WALL0 + WS_NOUT * w) * WS_STRIDE for w in range(4))
+_O_GAP, _O_GX, _O_GY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in range(WS_NOUT))
+
+
+@register_jitable
+def _wall_kinematics(x, y, vx, vy, w, erx, ery, n_t, n_r, r, xc, yc, vxc, vyc, wc):
+    """Normal, contact point, gap rate, sliding and entrainment speed at a pocket wall whose normal
+    is (n_t, n_r) in the pocket frame (e_t, e_r), for a roller at (x, y) moving at (vx, vy, w)."""
+    etx = -ery
+    ety = erx
+    nx = n_t * etx + n_r * erx
+    ny = n_t * ety + n_r * ery
+    tx = -ny
+    ty = nx
+    cpx = x + r * nx  # contact point
+    cpy = y + r * ny
+    vrx = vx - w * r * ny  # roller material point
+    vry = vy + w * r * nx
+    vwx = vxc - wc * (cpy - yc)  # cage material point
+    vwy = vyc + wc * (cpx - xc)
+    vpx = vx - wc * r * ny  # contact point (moves with the roller centre, turns with the cage)
+    vpy = vy + wc * r * nx
+    dvx = vrx - vwx
+    dvy = vry - vwy
+    gap_rate = -(dvx * nx + dvy * ny)
+    u_sl = dvx * tx + dvy * ty
+    u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty
+    return nx, ny, tx, ty, cpx, cpy, gap_rate, u_sl, u_sum
+
+
+@register_jitable
+def _wall_forces(f_n, f_t, nx, ny, tx, ty, cpx, cpy, r, xc, yc):
+    """Force (gx, gy) of a wall on the roller, its moments about the roller and the cage centres."""
+    gx = -f_n * nx - f_t * tx
+    gy = -f_n * ny - f_t * ty
+    return gx, gy, _cross(r * nx, r * ny, gx, gy), _cross(cpx - xc, cpy - yc, -gx, -gy)
+
+
+@register_jitable
+def _v_wall_open(x, y, vx, vy, w, erx, ery, st, sr, n_t, n_r, r, xc, yc, vxc, vyc, wc, sigma, dcl, eta, length,
+                 kcou):
+    """A flat wall with no asperity contact (gap >= dcl): the film alone (``laws.pocket_force`` with
+    F_c = 0) as (gap, gx, gy, m_roller, m_cage, p_wall, f_n, f_t, u_sl); discarded for a wall in contact."""
+    gap = _flat_gap(st, sr, n_t, n_r, sigma)
+    nx, ny, tx, ty, cpx, cpy, gap_rate, u_sl, u_sum = _wall_kinematics(x, y, vx, vy, w, erx, ery, n_t, n_r, r,
+                                                                       xc, yc, vxc, vyc, wc)
+    h_eff = np.maximum(gap, dcl)
+    f_n = 0.0 + laws.martin_load(eta, u_sum, r, length, h_eff)
+    f_t = laws.couette_shear(eta, length, r, h_eff, u_sl, kcou) + 0.0
+    gx, gy, m_roller, m_cage = _wall_forces(f_n, f_t, nx, ny, tx, ty, cpx, cpy, r, xc, yc)
+    return gap, gx, gy, m_roller, m_cage, (f_n - 0.0) * (-gap_rate) + f_t * u_sl, f_n, f_t, u_sl
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _guide_pair(xj, yj, vxj, vyj, wj, xb, yb, vxb, vyb, wb, par, out):
     """Cage guide land between a journal (inside) and a bush (outside), eqs. (8), (9).
@@ -252,6 +323,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
     na = 3 * nr
     for k in range(F.shape[0]):
         F[k] = 0.0
+    W = np.empty(WS_ROWS * WS_STRIDE)
     xi = q[0]
     yi = q[1]
     vxi = qd[0]
@@ -315,18 +387,14 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         F[2] += _cross(R_in * nx, R_in * ny, -gx, -gy)
         p_in += (fn - fel) * ddot + ft * u
         q15_in += abs(ft * u)
-        if do_rec:  # the stored energy is recorded, not integrated
-            v_el += _hertz_energy(delta, Kr)
+        if do_rec:  # the stored energy is recorded, not integrated (added in loop C, in order)
+            W[_K_V_IN + j] = _hertz_energy(delta, Kr)
         if do_rec:
             rec[j, R_FN_IN] = fn
             rec[j, R_FT_IN] = ft
             rec[j, R_U_IN] = u
             rec[j, R_DELTA_IN] = delta
-        if delta > pen and flag[FLAG_CODE] == 0.0:
-            flag[FLAG_CODE] = 1.0
-            flag[FLAG_BODY] = j
-            flag[FLAG_CONTACT] = FLAG_INNER_RACEWAY
-            flag[FLAG_TIME] = t
+        W[_K_D_IN + j] = delta
         # ---------------- outer raceway (fixed ring at the origin) ----------------
         dist = math.sqrt(x * x + y * y)
         nx = x / dist
@@ -343,19 +411,15 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         m += _cross(r * nx, r * ny, gx, gy)
         p_out += (fn - fel) * ddot + ft * u
         q15_out += abs(ft * u)
-        if do_rec:  # the stored energy is recorded, not integrated
-            v_el += _hertz_energy(delta, Kr)
+        if do_rec:  # the stored energy is recorded, not integrated (added in loop C, in order)
+            W[_K_V_OUT + j] = _hertz_energy(delta, Kr)
         if do_rec:
             rec[j, R_FN_OUT] = fn
             rec[j, R_FT_OUT] = ft
             rec[j, R_U_OUT] = u
             rec[j, R_DELTA_OUT] = delta
-        if delta > pen and flag[FLAG_CODE] == 0.0:
-            flag[FLAG_CODE] = 1.0
-            flag[FLAG_BODY] = j
-            flag[FLAG_CONTACT] = FLAG_OUTER_RACEWAY
-            flag[FLAG_TIME] = t
-        # ---------------- pocket walls (eqs. 1-5) ----------------
+        W[_K_D_OUT + j] = delta
+        # ---------------- pocket walls (eqs. 1-5): the roller in the pocket frame ----------------
         # e_r = (cos, sin)(thc + j 2 pi / Z) by the rotation recurrence: two library calls per
         # call instead of 2 Z (relative rounding drift < Z eps, about 6e-15)
         erx = c_j
@@ -370,56 +434,150 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         sy = y - pcy
         st = sx * etx + sy * ety
         sr = sx * erx + sy * ery
+        W[_K_ST + j] = st
+        W[_K_SR + j] = sr
+        W[_K_ERX + j] = erx
+        W[_K_ERY + j] = ery
+        W[_K_X + j] = x
+        W[_K_Y + j] = y
+        W[_K_VX + j] = vx
+        W[_K_VY + j] = vy
+        W[_K_W + j] = w
+        W[_K_FX + j] = fx
+        W[_K_FY + j] = fy
+        W[_K_M + j] = m
+    # ---------------- V pocket: the four walls' open films, every roller (vectorised) ----------------
+    if v_shape:
+        for j in range(Z):
+            x = W[_K_X + j]
+            y = W[_K_Y + j]
+            vx = W[_K_VX + j]
+            vy = W[_K_VY + j]
+            w = W[_K_W + j]
+            erx = W[_K_ERX + j]
+            ery = W[_K_ERY + j]
+            st = W[_K_ST + j]
+            sr = W[_K_SR + j]
+            v = _v_wall_open(x, y, vx, vy, w, erx, ery, st, sr, sa, ca, r, xc, yc, vxc, vyc, wc,
+                             sigma, dcl, eta, l, kcou)
+            W[_WA + _O_GAP + j] = v[0]
+            W[_WA + _O_GX + j] = v[1]
+            W[_WA + _O_GY + j] = v[2]
+            W[_WA + _O_MR + j] = v[3]
+            W[_WA + _O_MC + j] = v[4]
+            W[_WA + _O_PW + j] = v[5]
+            W[_WA + _O_FN + j] = v[6]
+            W[_WA + _O_FT + j] = v[7]
+            W[_WA + _O_USL + j] = v[8]
+            v = _v_wall_open(x, y, vx, vy, w, erx, ery, st, sr, sb, -cb, r, xc, yc, vxc, vyc, wc,
+                             sigma, dcl, eta, l, kcou)
+            W[_WB + _O_GAP + j] = v[0]
+            W[_WB + _O_GX + j] = v[1]
+            W[_WB + _O_GY + j] = v[2]
+            W[_WB + _O_MR + j] = v[3]
+            W[_WB + _O_MC + j] = v[4]
+            W[_WB + _O_PW + j] = v[5]
+            W[_WB + _O_FN + j] = v[6]
+            W[_WB + _O_FT + j] = v[7]
+            W[_WB + _O_USL + j] = v[8]
+            v = _v_wall_open(x, y, vx, vy, w, erx, ery, st, sr, -sa, ca, r, xc, yc, vxc, vyc, wc,
+                             sigma, dcl, eta, l, kcou)
+            W[_WC + _O_GAP + j] = v[0]
+            W[_WC + _O_GX + j] = v[1]
+            W[_WC + _O_GY + j] = v[2]
+            W[_WC + _O_MR + j] = v[3]
+            W[_WC + _O_MC + j] = v[4]
+            W[_WC + _O_PW + j] = v[5]
+            W[_WC + _O_FN + j] = v[6]
+            W[_WC + _O_FT + j] = v[7]
+            W[_WC + _O_USL + j] = v[8]
+            v = _v_wall_open(x, y, vx, vy, w, erx, ery, st, sr, -sb, -cb, r, xc, yc, vxc, vyc, wc,
+                             sigma, dcl, eta, l, kcou)
+            W[_WD + _O_GAP + j] = v[0]
+            W[_WD + _O_GX + j] = v[1]
+            W[_WD + _O_GY + j] = v[2]
+            W[_WD + _O_MR + j] = v[3]
+            W[_WD + _O_MC + j] = v[4]
+            W[_WD + _O_PW + j] = v[5]
+            W[_WD + _O_FN + j] = v[6]
+            W[_WD + _O_FT + j] = v[7]
+            W[_WD + _O_USL + j] = v[8]
+    # ---------------- per roller, in the order of one loop: raceway limits, walls, drag ----------------
+    for j in range(Z):
+        k = 3 * (j + 1)
+        x = W[_K_X + j]
+        y = W[_K_Y + j]
+        vx = W[_K_VX + j]
+        vy = W[_K_VY + j]
+        w = W[_K_W + j]
+        erx = W[_K_ERX + j]
+        ery = W[_K_ERY + j]
+        st = W[_K_ST + j]
+        sr = W[_K_SR + j]
+        fx = W[_K_FX + j]
+        fy = W[_K_FY + j]
+        m = W[_K_M + j]
+        if do_rec:
+            v_el += W[_K_V_IN + j]
+        if W[_K_D_IN + j] > pen and flag[FLAG_CODE] == 0.0:
+            flag[FLAG_CODE] = 1.0
+            flag[FLAG_BODY] = j
+            flag[FLAG_CONTACT] = FLAG_INNER_RACEWAY
+            flag[FLAG_TIME] = t
+        if do_rec:
+            v_el += W[_K_V_OUT + j]
+        if W[_K_D_OUT + j] > pen and flag[FLAG_CODE] == 0.0:
+            flag[FLAG_CODE] = 1.0
+            flag[FLAG_BODY] = j
+            flag[FLAG_CONTACT] = FLAG_OUTER_RACEWAY
+            flag[FLAG_TIME] = t
         gap_min = 1.0
         p_pk = 0.0
         nwall = 4 if v_shape else 2
         for iw in range(nwall):
-            span_p = 0.0  # arc film: extents along +t / -t, gap slope and curvature
-            span_m = 0.0
-            slope = 0.0
-            curv = 0.0
-            if v_shape:
-                n_t = wall_nt[iw]
-                n_r = wall_nr[iw]
-                gap = _flat_gap(st, sr, n_t, n_r, sigma)
+            o = (WS_WALL0 + WS_NOUT * iw) * WS_STRIDE
+            if v_shape and W[o + _O_GAP + j] >= dcl:  # open flat wall: the film of the vectorised loop
+                gap = W[o + _O_GAP + j]
+                gx = W[o + _O_GX + j]
+                gy = W[o + _O_GY + j]
+                m_roller = W[o + _O_MR + j]
+                m_cage = W[o + _O_MC + j]
+                p_w = W[o + _O_PW + j]
+                f_n = W[o + _O_FN + j]
+                f_t = W[o + _O_FT + j]
+                u_sl = W[o + _O_USL + j]
                 slot = iw
             else:
-                side = 1.0 if iw == 0 else -1.0
-                gap, n_t, n_r, span_p, span_m, slope, curv = _arc_film(st, sr, side, r, sigma, lim_out, lim_in)
-                slot = 2 * iw
+                span_p = 0.0  # arc film: extents along +t / -t, gap slope and curvature
+                span_m = 0.0
+                slope = 0.0
+                curv = 0.0
+                if v_shape:
+                    n_t = wall_nt[iw]
+                    n_r = wall_nr[iw]
+                    gap = _flat_gap(st, sr, n_t, n_r, sigma)
+                    slot = iw
+                else:
+                    side = 1.0 if iw == 0 else -1.0
+                    gap, n_t, n_r, span_p, span_m, slope, curv = _arc_film(st, sr, side, r, sigma, lim_out, lim_in)
+                    slot = 2 * iw
+                nx, ny, tx, ty, cpx, cpy, gap_rate, u_sl, u_sum = _wall_kinematics(x, y, vx, vy, w, erx, ery, n_t,
+                                                                                   n_r, r, xc, yc, vxc, vyc, wc)
+                if v_shape:  # flat wall: Martin / Couette with R = r, unbounded plane
+                    f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, r, l, mu_n, kcou, vreg)
+                else:  # concave arc: conformal film over the arc's extent
+                    f_n, f_t, f_c = _arc_pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, curv, slope, span_p,
+                                                span_m, l, mu_n, kcou, vreg)
+                fel = _hertz_el(dcl - gap, Kp)
+                gx, gy, m_roller, m_cage = _wall_forces(f_n, f_t, nx, ny, tx, ty, cpx, cpy, r, xc, yc)
+                p_w = (f_n - fel) * (-gap_rate) + f_t * u_sl
             gap_min = min(gap_min, gap)
-            nx = n_t * etx + n_r * erx
-            ny = n_t * ety + n_r * ery
-            tx = -ny
-            ty = nx
-            cpx = x + r * nx  # contact point
-            cpy = y + r * ny
-            vrx = vx - w * r * ny  # roller material point
-            vry = vy + w * r * nx
-            vwx = vxc - wc * (cpy - yc)  # cage material point
-            vwy = vyc + wc * (cpx - xc)
-            vpx = vx - wc * r * ny  # contact point (moves with the roller centre, turns with the cage)
-            vpy = vy + wc * r * nx
-            dvx = vrx - vwx
-            dvy = vry - vwy
-            gap_rate = -(dvx * nx + dvy * ny)
-            u_sl = dvx * tx + dvy * ty
-            u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty
-            if v_shape:  # flat wall: Martin / Couette with R = r, unbounded plane
-                f_n, f_t, f_c = _pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, r, l, mu_n, kcou, vreg)
-            else:  # concave arc: conformal film over the arc's extent
-                f_n, f_t, f_c = _arc_pocket(gap, gap_rate, u_sum, u_sl, dcl, Kp, Cp, eta, curv, slope, span_p,
-                                            span_m, l, mu_n, kcou, vreg)
-            fel = _hertz_el(dcl - gap, Kp)
-            gx = -f_n * nx - f_t * tx
-            gy = -f_n * ny - f_t * ty
             fx += gx
             fy += gy
-            m += _cross(r * nx, r * ny, gx, gy)
+            m += m_roller
             F[ic] -= gx
             F[ic + 1] -= gy
-            F[ic + 2] += _cross(cpx - xc, cpy - yc, -gx, -gy)
-            p_w = (f_n - fel) * (-gap_rate) + f_t * u_sl
+            F[ic + 2] += m_cage
             p_pk += p_w
             q14 += r * abs(w) * abs(f_t)  # eq. 14: 1/2 D_r |omega_m| |T_n|
             if do_rec:  # the stored energy is recorded, not integrated
