@@ -12,12 +12,20 @@ run loop is inherited, so nothing but the force evaluation differs):
     force user function that returns a prebuilt list of zeros: the cost of Exudyn calling into
     Python four times per RK4 step, with nothing computed.
 
+``crossing``
+    the same with the model's own crossing of the arrays and nothing else: the callback packs q and
+    q_t into bytes and returns the unpacked force vector, as models/exudyn_model.py does around its
+    compiled kernel, but calls no kernel (the force vector stays zero).
+
 The full model's cost per step divided by ``empty_callback``'s is the price of the physics plus
-the crossing of its arrays; ``empty_callback`` minus ``bodies_only`` is what the generic object and
-the Python calls cost by themselves.
+the crossing of its arrays; ``crossing`` over ``empty_callback`` is the part no faster kernel can
+remove; ``empty_callback`` minus ``bodies_only`` is what the generic object and the Python calls
+cost by themselves.
 """
 
 from __future__ import annotations
+
+import struct
 
 import exudyn.itemInterface as eii
 import numpy as np
@@ -25,7 +33,7 @@ from vpocket_crb.contact_callbacks import bearing_forces as bf
 from vpocket_crb.models.exudyn_model import ExudynBearing
 from vpocket_crb.models.parameters import BearingParams
 
-VARIANTS = ("bodies_only", "empty_callback")
+VARIANTS = ("bodies_only", "empty_callback", "crossing")
 
 
 class _FloorBearing(ExudynBearing):
@@ -36,16 +44,24 @@ class _FloorBearing(ExudynBearing):
     def _build(self, sensors: bool) -> None:  # noqa: ARG002 - no sensors in a floor measurement
         mbs = self._add_bodies()
         self._calls = {"n": 0, "step0": 0, "last": 0}
-        if self.variant == "empty_callback":
+        if self.variant in ("empty_callback", "crossing"):
             acc, mass = self._add_accumulators(mbs)
-            zeros = [0.0] * (3 * self.n_nodes + bf.N_ACC)
+            n_q = 3 * self.n_nodes + bf.N_ACC
+            zeros = [0.0] * n_q
+            layout = struct.Struct(f"{n_q}d")
+            pack, unpack, F = layout.pack, layout.unpack_from, np.zeros(n_q)
 
             def empty(mbs_, t, item_number, q, q_t):  # noqa: ARG001 - Exudyn's signature
                 return zeros
 
-            self._force_callback = empty
+            def crossing(mbs_, t, item_number, q, q_t):  # noqa: ARG001 - Exudyn's signature
+                pack(*q)
+                pack(*q_t)
+                return unpack(F)
+
+            self._force_callback = empty if self.variant == "empty_callback" else crossing
             mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=self.nodes + [acc], massMatrix=mass,
-                                                forceUserFunction=empty))
+                                                forceUserFunction=self._force_callback))
         mbs.Assemble()
 
     def _record(self, t: float, q: np.ndarray, qd: np.ndarray) -> None:  # noqa: ARG002
@@ -72,7 +88,7 @@ def time_floor(variant: str, n_steps: int, step: float, record_period: float = 1
     Parameters
     ----------
     variant : str
-        ``"bodies_only"`` or ``"empty_callback"``.
+        ``"bodies_only"``, ``"empty_callback"`` or ``"crossing"``.
     n_steps : int
         Number of steps timed.
     step : float

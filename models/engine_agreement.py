@@ -1,11 +1,13 @@
 """Do the two engines give the same stable-stage means?  A case-by-case comparison of two study
-runs, one with the Exudyn model and one with its hand-written ODE twin (docs/results.md §1.2).
+runs, one with the Exudyn model and one with its hand-written ODE twin (docs/results.md, "Both
+engines over the whole study").
 
-Both engines integrate the same equations with the same compiled contact kernel and the same RK4
-step from the same balanced start; their trajectories part after some 50 ms only because the
-state is chaotic and the two codes round differently (Exudyn solves the mass matrix, the twin
-divides by the masses).  So their stable-stage means must agree within the sampling error of
-the means, and that is what is compared: for a quantity x of a case,
+Both engines integrate the same equations with the same compiled contact laws (each with its own
+kinematics and assembly) and the same RK4 step from the same balanced start; their trajectories
+part after some 50 ms only because the state is chaotic and the two codes round differently
+(Exudyn solves the mass matrix, the twin divides by the masses).  So their stable-stage means
+must agree within the sampling error of the means, and that is what is compared: for a quantity x
+of a case,
 
     z = (x_ode - x_exudyn) / sqrt(se_ode^2 + se_exudyn^2),
 
@@ -46,7 +48,7 @@ Z_LIMIT = 3.0
 #: of the runs (models.defaults.TOL), the precision the stopping rule asks of the means.  The
 #: standard errors of the cage speed and of the smooth components that follow it (churning goes
 #: with its cube) see only the fluctuations inside a 100 ms window, not the cage's slower wander,
-#: so their z overstates a difference of a few 0.1 % (docs/results.md §1.2 gives the figures).
+#: so their z overstates a difference of a few 0.1 % (docs/results.md gives the figures).
 REL_FLOOR = TOL
 
 

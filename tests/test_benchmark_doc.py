@@ -17,9 +17,25 @@ def test_cost_table_in_the_docs_matches_the_benchmark_files():
     doc = (ROOT / "docs" / "model.md").read_text()
     block = doc.split("<!-- cost-table begin -->\n", 1)[1].split("<!-- cost-table end -->", 1)[0]
     assert block == bm.cost_table(before, after)
+    assert doc == bm.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
     for key in ("bodies_only_ms_per_step", "empty_callback_ms_per_step", "ratio_model_to_empty_callback",
-                "ratio_ode_to_builtin", "default_case_wall_s"):
+                "ratio_ode_to_builtin", "default_case_wall_s", "crossing_ms_per_step", "full_study_wall_s"):
         assert key in after
+    assert after["full_study"]["returncode"] == 0 and after["full_study"]["engine"] == "ode"
+
+
+def test_cost_values_by_hand():
+    """The quoted figures from a made-up benchmark file: the window at the model's and at the crossing's
+    cost per step, the shares of the study's case time."""
+    after = {"step_s": 2e-6, "default_case": {"simulated_s": 0.105}, "crossing_ms_per_step": 0.04,
+             "ratio_crossing_to_empty_callback": 1.5,
+             "cpu_ms_per_step": {"model": 0.06, "ode": 0.013, "ode_arc": 0.052},
+             "full_study": {"per_case": {"start_v_s": 100.0, "start_arc_s": 30.0, "window_v_s": 50.0,
+                                         "window_arc_s": 20.0}}}
+    v = bm.cost_values(after)
+    assert v["window_s"] == f"{52500 * 0.06e-3:.1f}" and v["window_floor_s"] == f"{52500 * 0.04e-3:.1f}"
+    assert v["study_start_share"] == "65 %" and v["study_arc_share"] == "25 %"  # 130/200, 50/200
+    assert v["arc_over_v"] == "4.0" and v["crossing_ratio"] == "1.50"
 
 
 def test_study_estimate_by_hand(tmp_path, monkeypatch):
@@ -35,6 +51,12 @@ def test_study_estimate_by_hand(tmp_path, monkeypatch):
     by_hand = (2 * start_steps * 0.02e-3 + start_steps * 0.08e-3  # starts: V, V, arc
                + (0.05 + 0.2) / 2e-6 * 0.07e-3 + 0.1 / 2e-6 * 0.13e-3)  # windows
     assert est["cases"] == 3
+    assert est["cpu_s_all_cases"] == pytest.approx(by_hand, rel=1e-12)
+    # a row run on the ODE twin has its window at the ODE's cost
+    (data / "speed.csv").write_text("case_id,pocket,simulated_s,engine\na,v,0.05,ode\nb,arc,0.1,ode\n")
+    est = bm.study_estimate(cpu, 2e-6, 0.4, workers=2)
+    by_hand = (2 * start_steps * 0.02e-3 + start_steps * 0.08e-3
+               + 0.05 / 2e-6 * 0.02e-3 + 0.2 / 2e-6 * 0.07e-3 + 0.1 / 2e-6 * 0.08e-3)
     assert est["cpu_s_all_cases"] == pytest.approx(by_hand, rel=1e-12)
     assert est["estimated_wall_s"] == pytest.approx(by_hand / 2, rel=1e-12)
 

@@ -16,15 +16,17 @@ of the two; the ratios ``ratio_*`` are formed from it):
      default period, chunked runs with convergence checks as run_case uses them);
      1b. the same with the contact-force and speed sensors (models/sensors.py) at the default
      period (ratio_sensors_to_model);
-  2. its floors (benchmarks/callback_overhead.py): the same bodies alone, and with the
-     generic ODE2 object and an empty Python force callback;
+  2. its floors (benchmarks/callback_overhead.py): the same bodies alone, with the
+     generic ODE2 object and an empty Python force callback, and with the callback's crossing of
+     the arrays but no kernel;
   3. benchmarks/builtin_contact.py: the same bodies, solver and step with Exudyn's built-in
      ObjectContactSphereSphere at the raceways and no Python per step;
   4. the hand-written ODE (models/ode_model.py);
   5. model and ODE on the arc pocket (for the study estimate).
 Then the default case end to end, as a user types it (`python scripts/run_case.py`), in
-a subprocess: its wall time, its peak resident memory and its stable-stage powers against
-docs/data/reference_default.json (two 5 s runs from above and below, scripts/reference_run.py).
+a subprocess, three times (the fastest reported, all kept): its wall time, its peak resident
+memory and its stable-stage powers against docs/data/reference_default.json (two 5 s runs from
+above and below, scripts/reference_run.py).
 The full-study estimate adds, over the cases of the committed study tables (docs/data/*.csv,
 each case once), the default case's balanced-start simulated time at the ODE's cost and the
 case's own measured window at the cost of the engine its row names, per pocket shape, divided by
@@ -37,8 +39,10 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import os
 import platform
+import re
 import resource
 import subprocess
 import sys
@@ -125,6 +129,7 @@ def _floor(variant: str):
 
 
 ARC = BearingParams().replace(pocket__shape="arc")
+E2E_RUNS = 3  # runs of the default case end to end; the fastest is reported
 STUDY_TABLES = ("speed.csv", "load.csv", "orthogonal_100N.csv", "orthogonal_900N.csv", "v_vs_arc.csv")
 
 
@@ -151,15 +156,31 @@ def study_estimate(cpu_ms: dict[str, float], step: float, start_simulated_s: flo
 
 
 def full_study(out: Path, workers: int = 2) -> dict:
-    """The full paper study as a user types it, in a child process (long)."""
+    """The full paper study as a user types it (with its figures), in a child process (long)."""
     cmd = [sys.executable, str(ROOT / "scripts" / "run_study.py"), "all", "--out", str(out),
-           "--workers", str(workers), "--quiet", "--no-plots"]
+           "--workers", str(workers), "--quiet"]
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     from vpocket_crb.models.study import DEFAULT_RUN_OPTIONS
 
-    return {"command": " ".join(["python", "scripts/run_study.py"] + cmd[3:]), "wall_s": time.perf_counter() - t0,
-            "returncode": r.returncode, "engine": DEFAULT_RUN_OPTIONS["engine"]}
+    wall = time.perf_counter() - t0
+    return {"command": " ".join(["python", "scripts/run_study.py"] + cmd[2:]), "wall_s": wall,
+            "returncode": r.returncode, "engine": DEFAULT_RUN_OPTIONS["engine"], "per_case": _study_split(out)}
+
+
+def _study_split(out: Path) -> dict:
+    """Wall seconds the study's cases spent in their balanced starts and in their stable-stage runs,
+    V and arc pocket apart (from the case files; their sum over the workers is the study's CPU)."""
+    split = {f"{part}_{shape}_s": 0.0 for part in ("start", "window") for shape in ("v", "arc")}
+    split.update(cases_v=0, cases_arc=0)
+    for path in sorted((out / "cases").glob("*.json")):
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        summary = doc.get("summary") or {}
+        shape = "arc" if (doc.get("row") or {}).get("pocket") == "arc" else "v"
+        split[f"cases_{shape}"] += 1
+        split[f"window_{shape}_s"] += float((doc.get("row") or {}).get("wall_s") or 0.0)
+        split[f"start_{shape}_s"] += float(((summary.get("start") or {}).get("wall_s")) or 0.0)
+    return split
 
 
 def end_to_end(out: Path) -> dict:
@@ -212,60 +233,99 @@ def _num(v: float | None, fmt: str) -> str:
 
 
 def cost_table(before: dict, after: dict) -> str:
-    """The before/after table of docs/model.md §10.4 from two benchmark.json files (markdown)."""
+    """The before/after table of docs/model.md §10.4 from two benchmark.json files (markdown), with the
+    speed targets where there is one."""
     def get(d: dict, *keys: str) -> float | None:
         for k in keys:
             if not isinstance(d, dict) or k not in d:
                 return None
             d = d[k]
-        return float(d)
+        return None if d is None else float(d)
+
+    def both(fmt: str, *keys: str) -> tuple[str, str]:
+        return _num(get(before, *keys), fmt), _num(get(after, *keys), fmt)
 
     def pct(d: dict, key: str) -> str:
         v = get(d, "default_case", key)
         return "—" if v is None else f"{100 * v:+.2f} %"
 
+    def study_engine(d: dict) -> str:
+        e = d.get("full_study", {}).get("engine") if isinstance(d.get("full_study"), dict) else None
+        return f" ({e})" if e else ""
+
     rows = [
         ("load average of the 2 cores during the run", _num(before["machine"]["load_average"][0], ".1f"),
-         _num(after["machine"]["load_average"][0], ".1f")),
-        ("Exudyn model, ms per step (wall)", _num(get(before, "ms_per_step", "model"), ".4f"),
-         _num(get(after, "ms_per_step", "model"), ".4f")),
-        ("Exudyn model, ms per step (CPU)", "—", _num(get(after, "cpu_ms_per_step", "model"), ".4f")),
-        ("  same bodies alone, ms per step (CPU)", "—", _num(get(after, "bodies_only_ms_per_step"), ".4f")),
-        ("  same system, empty Python callback, ms per step (CPU)", "—",
-         _num(get(after, "empty_callback_ms_per_step"), ".4f")),
-        ("**model / empty callback** (CPU, one run)", "—", _num(get(after, "ratio_model_to_empty_callback"), ".2f")),
-        ("model with the contact-force sensors / without (CPU, one run)", "—",
-         _num(get(after, "ratio_sensors_to_model"), ".3f")),
-        ("built-in contact baseline, ms per step (wall)", _num(get(before, "ms_per_step", "builtin"), ".4f"),
-         _num(get(after, "ms_per_step", "builtin"), ".4f")),
-        ("hand-written ODE, ms per step (wall)", _num(get(before, "ms_per_step", "ode"), ".4f"),
-         _num(get(after, "ms_per_step", "ode"), ".4f")),
-        ("model / built-in (one run; before wall, after CPU)", _num(get(before, "ratio_model_to_builtin"), ".2f"),
-         _num(get(after, "ratio_model_to_builtin"), ".2f")),
-        ("**ODE / built-in** (one run; before wall, after CPU)", _num(get(before, "ratio_ode_to_builtin"), ".3f"),
-         _num(get(after, "ratio_ode_to_builtin"), ".3f")),
-        ("ODE / built-in (one run, wall)", _num(get(before, "ratio_ode_to_builtin"), ".3f"),
-         _num(get(after, "wall_ratios", "ode_to_builtin"), ".3f")),
-        ("default case end to end, s wall", _num(get(before, "default_case_wall_s"), ".1f"),
-         _num(get(after, "default_case_wall_s"), ".1f")),
-        ("default case end to end, s CPU", "—", _num(get(after, "default_case_cpu_s"), ".1f")),
-        ("balanced start, simulated s (ODE at 4 µs)", _num(get(before, "default_case", "balanced_start_simulated_s"),
-                                                           ".3f"),
-         _num(get(after, "default_case", "balanced_start_simulated_s"), ".3f")),
-        ("stable window simulated, s (Exudyn at 2 µs)", _num(get(before, "default_case", "simulated_s"), ".3f"),
-         _num(get(after, "default_case", "simulated_s"), ".3f")),
+         _num(after["machine"]["load_average"][0], ".1f"), ""),
+        ("Exudyn model, ms per step (CPU)", *both(".4f", "cpu_ms_per_step", "model"), ""),
+        ("  same bodies alone, ms per step (CPU)", *both(".4f", "bodies_only_ms_per_step"), ""),
+        ("  same system, empty Python callback, ms per step (CPU)", *both(".4f", "empty_callback_ms_per_step"), ""),
+        ("  same system, the callback's crossing of the arrays without the kernel, ms per step (CPU)",
+         *both(".4f", "crossing_ms_per_step"), ""),
+        ("**model / empty callback** (CPU, one run)", *both(".2f", "ratio_model_to_empty_callback"), "≤ 1.5"),
+        ("  crossing alone / empty callback: the floor of that ratio (CPU, one run)",
+         *both(".2f", "ratio_crossing_to_empty_callback"), ""),
+        ("model with the contact-force sensors / without (CPU, one run)", *both(".3f", "ratio_sensors_to_model"), ""),
+        ("built-in contact baseline, ms per step (CPU)", *both(".4f", "cpu_ms_per_step", "builtin"), ""),
+        ("hand-written ODE, ms per step (CPU)", *both(".4f", "cpu_ms_per_step", "ode"), ""),
+        ("Exudyn model, arc pocket, ms per step (CPU)", *both(".4f", "cpu_ms_per_step", "model_arc"), ""),
+        ("hand-written ODE, arc pocket, ms per step (CPU)", *both(".4f", "cpu_ms_per_step", "ode_arc"), ""),
+        ("model / built-in (CPU, one run)", *both(".2f", "ratio_model_to_builtin"), ""),
+        ("**ODE / built-in** (CPU, one run)", *both(".3f", "ratio_ode_to_builtin"), "≤ 0.15"),
+        ("**default case end to end, s wall**", *both(".1f", "default_case_wall_s"), "≤ 4"),
+        ("  of which the balanced start, s wall", *both(".2f", "default_case", "balanced_start_wall_s"), ""),
+        ("  balanced start, simulated s (ODE at 4 µs)", *both(".3f", "default_case", "balanced_start_simulated_s"),
+         ""),
+        ("  stable window simulated, s (Exudyn at 2 µs)", *both(".3f", "default_case", "simulated_s"), ""),
         ("dissipated power against the reference", pct(before, "rel_error_dissipated_total"),
-         pct(after, "rel_error_dissipated_total")),
+         pct(after, "rel_error_dissipated_total"), ""),
         ("eqs. 14-18 against the reference", pct(before, "rel_error_power_loss_total"),
-         pct(after, "rel_error_power_loss_total")),
-        ("cage speed against the reference", pct(before, "rel_error_cage_speed"), pct(after, "rel_error_cage_speed")),
-        ("full paper study on 2 idle cores, s (estimate from per-case CPU costs)", "—",
-         _num(get(after, "full_study_estimate", "estimated_wall_s"), ".0f")),
+         pct(after, "rel_error_power_loss_total"), ""),
+        ("cage speed against the reference", pct(before, "rel_error_cage_speed"), pct(after, "rel_error_cage_speed"),
+         ""),
+        (f"**full paper study, measured, s wall**{study_engine(after)}", *both(".0f", "full_study_wall_s"), "≤ 180"),
+        ("full paper study, estimated from per-case CPU costs, s", *both(".0f", "full_study_estimate",
+                                                                        "estimated_wall_s"), ""),
     ]
     lines = ["| | before ([data/benchmark_before.json](data/benchmark_before.json)) "
-             "| after ([data/benchmark.json](data/benchmark.json)) |", "|---|---|---|"]
-    lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+             "| after ([data/benchmark.json](data/benchmark.json)) | target |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {t} |" for a, b, c, t in rows]
     return "\n".join(lines) + "\n"
+
+
+def cost_values(after: dict) -> dict[str, str]:
+    """The numbers the prose of docs/model.md §10.4 quotes (``<!-- bench:NAME -->`` markers), from a
+    benchmark.json; "—" where the run did not measure them."""
+    cpu = after.get("cpu_ms_per_step", {})
+    case = after.get("default_case", {})
+    steps = float(case.get("simulated_s", math.nan)) / float(after.get("step_s", math.nan))
+    split = (after.get("full_study") or {}).get("per_case") or {}
+    vals = {"crossing_ratio": _num(after.get("ratio_crossing_to_empty_callback"), ".2f"),
+            "window_s": _num(steps * cpu["model"] * 1e-3 if "model" in cpu else None, ".1f"),
+            "window_floor_s": _num(steps * after["crossing_ms_per_step"] * 1e-3
+                                   if "crossing_ms_per_step" in after else None, ".1f"),
+            "arc_over_v": _num(cpu["ode_arc"] / cpu["ode"] if "ode" in cpu and "ode_arc" in cpu else None, ".1f")}
+    total = sum(split.get(f"{a}_{b}_s", 0.0) for a in ("start", "window") for b in ("v", "arc"))
+    if total > 0.0:
+        start = split["start_v_s"] + split["start_arc_s"]
+        arc = split["start_arc_s"] + split["window_arc_s"]
+        vals.update(study_start_share=f"{100 * start / total:.0f} %", study_arc_share=f"{100 * arc / total:.0f} %")
+    else:
+        vals.update(study_start_share="—", study_arc_share="—")
+    return vals
+
+
+def render_cost_doc(doc: str, before: dict, after: dict) -> str:
+    """docs/model.md with §10.4's table and quoted values rendered from the two benchmark files."""
+    head, rest = doc.split("<!-- cost-table begin -->\n", 1)
+    _, tail = rest.split("<!-- cost-table end -->", 1)
+    doc = head + "<!-- cost-table begin -->\n" + cost_table(before, after) + "<!-- cost-table end -->" + tail
+    vals = cost_values(after)
+
+    def rep(m: re.Match[str]) -> str:
+        if m.group(1) not in vals:
+            raise KeyError(f"no benchmark value {m.group(1)!r} for the marker in docs/model.md")
+        return f"<!-- bench:{m.group(1)} -->{vals[m.group(1)]}<!-- /bench -->"
+    return re.sub(r"<!-- bench:([a-z_]+) -->.*?<!-- /bench -->", rep, doc, flags=re.S)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -284,7 +344,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     a.out.mkdir(parents=True, exist_ok=True)
     funcs = {"model": time_model, "model_sensors": time_model_sensors, "bodies_only": _floor("bodies_only"),
-             "empty_callback": _floor("empty_callback"),
+             "empty_callback": _floor("empty_callback"), "crossing": _floor("crossing"),
              "builtin": time_builtin, "ode": time_ode,
              "model_arc": lambda k, h: time_model(k, h, ARC), "ode_arc": lambda k, h: time_ode(k, h, ARC)}
     wall: dict[str, list[float]] = {k: [] for k in funcs}
@@ -300,7 +360,11 @@ def main(argv: list[str] | None = None) -> int:
     best = {k: min(v) for k, v in wall.items()}
     best_cpu = {k: min(v) for k, v in cpu.items()}
     print("default case end to end ...", file=sys.stderr)
-    e2e = end_to_end(a.out / "default_case")
+    # the best of E2E_RUNS runs, as for the per-step rounds (the shared cores slow single runs by up
+    # to 30 %); every run's wall time is kept
+    runs = [end_to_end(a.out / "default_case") for _ in range(1 if a.quick else E2E_RUNS)]
+    e2e = min(runs, key=lambda r: r["wall_s"])
+    e2e["wall_s_all_runs"] = [r["wall_s"] for r in runs]
     estimate = study_estimate(best_cpu, a.step, e2e["balanced_start_simulated_s"] or 0.0)
     result = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_average": os.getloadavg()},
@@ -312,6 +376,8 @@ def main(argv: list[str] | None = None) -> int:
         "bodies_only_ms_per_step": best_cpu["bodies_only"],
         "empty_callback_ms_per_step": best_cpu["empty_callback"],
         "ratio_model_to_empty_callback": best_cpu["model"] / best_cpu["empty_callback"],
+        "crossing_ms_per_step": best_cpu["crossing"],
+        "ratio_crossing_to_empty_callback": best_cpu["crossing"] / best_cpu["empty_callback"],
         "ratio_model_to_builtin": best_cpu["model"] / best_cpu["builtin"],
         "ratio_ode_to_builtin": best_cpu["ode"] / best_cpu["builtin"],
         "ratio_model_to_ode": best_cpu["model"] / best_cpu["ode"],

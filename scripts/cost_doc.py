@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Render docs/model.md §10.4 (the cost table and the figures its prose quotes) from the committed
+benchmark files.
+
+    python scripts/benchmark.py --out out/benchmark
+    cp out/benchmark/benchmark.json docs/data/benchmark.json   # the earlier one to benchmark_before.json
+    python scripts/cost_doc.py            # rewrite the section
+    python scripts/cost_doc.py --check    # exit 1 if the page is not what the files give
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from vpocket_crb.models.safe_io import atomic_write_text
+
+from vpocket_crb.commands.benchmark import render_cost_doc
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", type=Path, default=Path("docs/data"))
+    ap.add_argument("--page", type=Path, default=Path("docs/model.md"))
+    ap.add_argument("--check", action="store_true", help="exit 1 if the page is not current")
+    a = ap.parse_args(argv)
+    files = [a.data / "benchmark_before.json", a.data / "benchmark.json", a.page]
+    missing = [str(f) for f in files if not f.is_file()]
+    if missing:
+        print(f"cost_doc.py: error: missing {', '.join(missing)}", file=sys.stderr)
+        return 2
+    before, after = (json.loads(f.read_text(encoding="utf-8")) for f in files[:2])
+    page = a.page.read_text(encoding="utf-8")
+    new = render_cost_doc(page, before, after)
+    if a.check:
+        if new != page:
+            print(f"cost_doc.py: {a.page} is not what the benchmark files give: run scripts/cost_doc.py",
+                  file=sys.stderr)
+            return 1
+        return 0
+    atomic_write_text(a.page, new)
+    print(f"cost section written into {a.page}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
