@@ -30,8 +30,9 @@ def test_every_model_and_runner_uses_the_one_step_and_penetration_limit():
     for fn in (ExudynBearing.__init__, pack_parameters, model_parameters):
         assert _default(fn, "penetration_limit") == defaults.PENETRATION_LIMIT
     assert _default(run_case, "record_period") == defaults.RECORD_PERIOD
-    assert {k: DEFAULT_RUN_OPTIONS[k] for k in ("engine", "step", "t_max", "tol")} == {
-        k: defaults.RUN_DEFAULTS[k] for k in ("engine", "step", "t_max", "tol")}
+    assert {k: DEFAULT_RUN_OPTIONS[k] for k in ("step", "t_max", "tol")} == {
+        k: defaults.RUN_DEFAULTS[k] for k in ("step", "t_max", "tol")}
+    assert DEFAULT_RUN_OPTIONS["engine"] == defaults.STUDY_ENGINE  # studies on the twin, a single case on Exudyn
     # every run option run_case takes has its default in RUN_DEFAULTS, with the same value
     for k, v in defaults.RUN_DEFAULTS.items():
         assert _default(run_case, k) == v, k

@@ -51,7 +51,7 @@ def test_fingerprint_holds_every_option_and_parameter():
     fp = st.fingerprint(base)
     assert set(fp["run_options"]) == set(inspect.signature(run_case).parameters) - {"params", "progress"}
     assert fp["params"]["geometry"]["n_rollers"] == 6 and fp["params"]["lubricant"]["viscosity"] == 0.033
-    for change in ({"t_max": 0.01}, {"step": 1e-6}, {"record_period": 5e-5}, {"engine": "ode"},
+    for change in ({"t_max": 0.01}, {"step": 1e-6}, {"record_period": 5e-5}, {"engine": "exudyn"},
                    {"start": "epicyclic"}, {"tol": 0.02}, {"min_window": 0.01}, {"t_end": 0.003}):
         other = st.CaseSpec(base.study, base.case_id, base.overrides, {**base.run_options, **change})
         diffs = st.fingerprint_differences(fp, st.fingerprint(other))
@@ -69,10 +69,10 @@ def test_rerun_with_other_options_refused_naming_them(tmp_path):
     with ThreadPoolExecutor(2) as ex:
         st.run_study(specs, out, executor=ex, case_fn=nan_case, progress=False)
     stored = {p.name: p.read_bytes() for p in (out / "cases").iterdir()}
-    r = cli("study", "speed", "--quick", "--t-max", "0.003", "--engine", "ode", "--out", str(out), "--no-plots")
+    r = cli("study", "speed", "--quick", "--t-max", "0.003", "--engine", "exudyn", "--out", str(out), "--no-plots")
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
     assert "holds 6 finished case(s) computed with other options" in r.stderr
-    assert "engine: 'exudyn' -> 'ode'" in r.stderr and "t_max: 0.004 -> 0.003" in r.stderr
+    assert "engine: 'ode' -> 'exudyn'" in r.stderr and "t_max: 0.004 -> 0.003" in r.stderr
     assert {p.name: p.read_bytes() for p in (out / "cases").iterdir()} == stored
     assert not (out / LOCK_NAME).exists()
 
