@@ -160,7 +160,8 @@ _K_ST, _K_SR, _K_ERX, _K_ERY, _K_X, _K_Y, _K_VX, _K_VY, _K_W = (
 _K_FX, _K_FY, _K_M = (k * WS_STRIDE for k in (WS_FX, WS_FY, WS_M))
 _K_V_IN, _K_V_OUT, _K_D_IN, _K_D_OUT = (k * WS_STRIDE for k in (WS_V_EL_IN, WS_V_EL_OUT, WS_D_IN, WS_D_OUT))
 _WA, _WB, _WC, _WD = ((WS_WALL0 + WS_NOUT * w) * WS_STRIDE for w in range(4))
-_O_GAP, _O_GX, _O_GY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in range(WS_NOUT))
+_O_GAP, _O_GX, _O_GY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in
+    (WO_GAP, WO_GX, WO_GY, WO_M_ROLLER, WO_M_CAGE, WO_P_WALL, WO_FN, WO_FT, WO_U_SL))
 
 
 @register_jitable

@@ -55,6 +55,8 @@ def check_force_buffers(q: np.ndarray, qd: np.ndarray, par: np.ndarray, F: np.nd
     from vpocket_crb.contact_callbacks import bearing_forces as bf
 
     z = _rollers(par, 0)
+    if z > bf.WS_STRIDE:
+        raise ValueError(f"the force kernel takes at most {bf.WS_STRIDE} rollers (its wall workspace), got {z}")
     if np.asarray(par).shape[0] != bf.N_PAR:
         raise ValueError(f"kernel parameter vector has {np.asarray(par).shape[0]} entries, the kernel reads {bf.N_PAR}")
     n = 3 * (z + 2) + bf.N_ACC

@@ -204,7 +204,8 @@ _K_ST, _K_SR, _K_SDT, _K_SDR, _K_DW = (k * WS_STRIDE for k in (WS_ST, WS_SR, WS_
 _K_COS, _K_SIN, _K_DDX, _K_DDY = (k * WS_STRIDE for k in (WS_COS, WS_SIN, WS_DDX, WS_DDY))
 _K_V_IN, _K_V_OUT, _K_D_IN, _K_D_OUT = (k * WS_STRIDE for k in (WS_V_IN, WS_V_OUT, WS_D_IN, WS_D_OUT))
 _WA, _WB, _WC, _WD = ((WS_WALL0 + WS_NOUT * w) * WS_STRIDE for w in range(4))
-_O_GAP, _O_FX, _O_FY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in range(WS_NOUT))
+_O_GAP, _O_FX, _O_FY, _O_MR, _O_MC, _O_PW, _O_FN, _O_FT, _O_USL = (k * WS_STRIDE for k in
+    (WO_GAP, WO_FX, WO_FY, WO_M_ROLLER, WO_M_CAGE, WO_P_WALL, WO_FN, WO_FT, WO_U_SL))
 
 
 @register_jitable

@@ -53,6 +53,11 @@ def test_ode_entry_refuses_a_short_state():
     y_many = np.zeros(2 * 3 * (WS_STRIDE + 3) + N_ACC)
     with pytest.raises(ValueError, match=f"at most {WS_STRIDE} rollers"):
         check_ode_state(y_many, many)
+    par_many = np.zeros(bf.N_PAR)
+    par_many[0] = bf.WS_STRIDE + 1
+    q_many = np.zeros(3 * (bf.WS_STRIDE + 3) + bf.N_ACC)
+    with pytest.raises(ValueError, match=f"at most {bf.WS_STRIDE} rollers"):
+        check_force_buffers(q_many, q_many.copy(), par_many)
 
 
 def test_force_kernel_entry_refuses_wrong_buffers():
