@@ -324,10 +324,7 @@ def _film_t_closed_compiled(z):
             return (0.0 + np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
         return scalar
 
-    def array(z):
-        zc, y, wp = _film_zc(z)
-        return (wp * np.arctan(y) + (1.0 - wp) * np.arctanh(np.minimum(y, 1.0 - 1e-16))) / y, zc
-    return array
+    return _film_t_closed  # the numpy form above
 
 
 def _film_tuv(z):
@@ -359,13 +356,7 @@ def _film_tuv_compiled(z):
             return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
         return scalar
 
-    def array(z):
-        ts, us, vs = _film_t_series(z)
-        tc, zc = _film_t_closed(z)
-        uc, vc = _film_uv_closed(tc, zc)
-        ws = 0.5 * (1.0 - np.sign(np.abs(z) - _Z_SERIES))
-        return ws * ts + (1.0 - ws) * tc, ws * us + (1.0 - ws) * uc, ws * vs + (1.0 - ws) * vc
-    return array
+    return _film_tuv  # the numpy form above
 
 
 @register_jitable
@@ -448,14 +439,7 @@ def _film_integrals_compiled(beta, gamma):
                     w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
         return scalar
 
-    def array(beta, gamma):
-        bb, p, q1, d, p2, p3, p5, u, v, k1 = _film_integrals_shared(beta, gamma)
-        k2_r, k3_r, n2_r, n3_r = _film_integrals_regular(beta, gamma, bb, p, q1, p3, p5, u, v)
-        k2_s, k3_s, n2_s, n3_s = _film_integrals_reduction(beta, gamma, p, q1, d, p2, k1)
-        w = 0.5 * (1.0 - np.sign(np.abs(d) - _Z_REGULAR * p2))
-        return (k1, w * k2_r + (1.0 - w) * k2_s, w * k3_r + (1.0 - w) * k3_s,
-                w * n2_r + (1.0 - w) * n2_s, w * n3_r + (1.0 - w) * n3_s)
-    return array
+    return _film_integrals  # the numpy form above
 
 
 @register_jitable
@@ -533,13 +517,7 @@ def _conformal_film_compiled(u_sum, gap, curvature, slope, span_plus, span_minus
             return np.maximum(0.0 + load_e, 0.0), 0.0 + shear_e
         return scalar
 
-    def array(u_sum, gap, curvature, slope, span_plus, span_minus):
-        c, q, w, l_in, l_e, edge = _film_common(u_sum, gap, curvature, span_plus, span_minus)
-        load_in, shear_in = _film_inside(gap, span_plus, span_minus, q, w, l_in)
-        load_e, shear_e = _film_edge(gap, slope, c, l_in, l_e)
-        return (np.maximum((1.0 - edge) * load_in + edge * load_e, 0.0),
-                (1.0 - edge) * shear_in + edge * shear_e)
-    return array
+    return _conformal_film  # the numpy form above
 
 
 @register_jitable
