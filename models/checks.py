@@ -13,6 +13,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from .defaults import MAX_STEP, SPEED_FRACTION, START, T_MAX, TOL
 from .parameters import BearingParams, ParameterError
 
 #: Fewest rollers: with 2 the quasi-static start has no solution (the load is not carried).
@@ -26,9 +27,6 @@ MAX_SPEED_RPM = 100_000.0
 MAX_LOAD_N = 10_000.0
 #: Highest initial speed fraction of the epicyclic start: 3 ran; 1e9 has no quasi-static state.
 MAX_SPEED_FRACTION = 3.0
-#: Largest RK4 step / s accepted at all: 1.1e-5 s diverges within 0.5 ms at the default case from the
-#: epicyclic start, 1e-5 s within 8.2 ms (docs/data/range_probe.csv).
-MAX_STEP = 1.0e-5
 #: Largest step / s whose accuracy the step study shows (docs/data/step_study.csv: 1, 2, 4 us); a
 #: larger one needs ``allow_coarse_step``.
 ACCURATE_STEP = 4.0e-6
@@ -90,7 +88,7 @@ def check_run_options(opts: Mapping[str, Any], names: Mapping[str, str] | None =
     if rp < step:
         raise ParameterError(f"{nm('record_period')} {rp:g} s is shorter than the step {step:g} s")
     t_end = opts.get("t_end")
-    t_max = opts.get("t_max", 1.0)
+    t_max = opts.get("t_max", T_MAX)
     if t_end is not None:
         t_end = _finite_positive(nm("t_end"), t_end)
         if t_end < MIN_RECORDS * rp:
@@ -108,18 +106,18 @@ def check_run_options(opts: Mapping[str, Any], names: Mapping[str, str] | None =
         raise ParameterError(f"{span_name} {span:g} s at {nm('record_period')} {rp:g} s would record "
                              f"{span / rp:.3g} samples, more than {MAX_RECORDS} (memory); give a longer "
                              f"{nm('record_period')}")
-    tol = opts.get("tol", 0.01)
+    tol = opts.get("tol", TOL)
     if isinstance(tol, bool) or not isinstance(tol, int | float) or not 0.0 < tol <= MAX_TOL:
         raise ParameterError(f"{nm('tol')} must lie in (0, {MAX_TOL:g}], got {tol!r}")
-    start = opts.get("start", "balanced")
+    start = opts.get("start", START)
     if start not in STARTS:
         raise ParameterError(f"{nm('start')} must be one of {STARTS}, got {start!r}")
-    sf = opts.get("speed_fraction", 1.0)
+    sf = opts.get("speed_fraction", SPEED_FRACTION)
     sf = _finite_positive(nm("speed_fraction"), sf)
     if sf > MAX_SPEED_FRACTION:
         raise ParameterError(f"{nm('speed_fraction')} {sf:g} is above {MAX_SPEED_FRACTION:g} (no quasi-static start "
                              "state exists far above the epicyclic speed)")
-    if start != "epicyclic" and sf != 1.0:
+    if start != "epicyclic" and sf != SPEED_FRACTION:
         raise ParameterError(f"{nm('speed_fraction')} has no effect with the {start} start; it sets the "
                              "initial speed of the epicyclic start only")
 

@@ -25,8 +25,9 @@ from .parameters import ParameterError, read_toml
 #: RK4 step of a run / s.  The step-size study (docs/model.md §10.3) shows 2 us within the scatter of
 #: 1 us for the stable-stage means at half the cost.
 STEP = 2.0e-6
-#: Largest step accepted / s: an order below the contact time scale (~3e-5 s), above it RK4 diverges.
-MAX_STEP = 2.0e-5
+#: Largest RK4 step / s accepted at all: 1.1e-5 s diverges within 0.5 ms at the default case from the
+#: epicyclic start, 1e-5 s within 8.2 ms (docs/data/range_probe.csv); models.checks holds the finer limits.
+MAX_STEP = 1.0e-5
 #: Interference / m above which a run is flagged as diverged.  The largest Hertz approach of the paper's
 #: operating range, outer raceway at 900 N and 24000 r/min (Stribeck load plus centrifugal force), is
 #: 2.1 um (``(Q / K)^0.9`` with ``models.derived``), so 50 um is only reached by a state that left physics.
@@ -119,7 +120,7 @@ def check_run_options(opts: Mapping[str, Any], where: str = "run options") -> di
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
             raise RunOptionError(f"{where}: {key} must be a finite number > 0, got {value!r}")
         if key == "step" and value > MAX_STEP:
-            raise RunOptionError(f"{where}: step {value} s is far above the contact time scale (~3e-5 s); "
+            raise RunOptionError(f"{where}: step {value} s: runs diverge above {MAX_STEP:g} s; "
                                  f"use <= {MAX_STEP:g}")
         out[key] = float(value)
     return out
