@@ -33,6 +33,7 @@ STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
 
 def main(argv: list[str] | None = None) -> int:
     from vpocket_crb.models import engine_agreement as ea
+    from vpocket_crb.models.parameters import ParameterError
     from vpocket_crb.models.safe_io import atomic_write_text, strict_json
     from vpocket_crb.models.study import read_csv, rows_to_csv
 
@@ -45,12 +46,18 @@ def main(argv: list[str] | None = None) -> int:
     if missing:
         print(f"engine_agreement: missing study tables: {', '.join(missing)}", file=sys.stderr)
         return 2
-    ode = [r for s in STUDIES for r in read_csv(a.ode / f"{s}.csv")]
-    exu = [r for s in STUDIES for r in read_csv(a.exudyn / f"{s}.csv")]
-    try:
+    if not a.out.is_dir():
+        print(f"engine_agreement: --out {a.out} is not a folder (the data folder of the docs)", file=sys.stderr)
+        return 2
+    try:  # everything is read and compared before anything is written
+        ode = [r for s in STUDIES for r in read_csv(a.ode / f"{s}.csv")]
+        exu = [r for s in STUDIES for r in read_csv(a.exudyn / f"{s}.csv")]
         rows = ea.compare_rows(ode, exu)
-    except ValueError as err:
+    except (ValueError, ParameterError) as err:
         print(f"engine_agreement: {err}", file=sys.stderr)
+        return 2
+    if not rows:
+        print("engine_agreement: the two studies have no case in common", file=sys.stderr)
         return 2
     # each case once (the v_vs_arc cases repeat some of the sweeps' cases)
     unique = list({r["case_id"]: r for r in rows}.values())

@@ -78,3 +78,16 @@ def test_floors_run_the_model_loop():
     b = make_floor("bodies_only", 2e-6, params=p)
     b.run(50 * 2e-6, stop=lambda _m: False)
     assert b.steps_done == 50 and b.mbs.systemData.NumberOfObjects() == p.geometry.n_rollers + 2
+
+
+def test_study_split_adds_the_case_files_by_part_and_shape(tmp_path):
+    """full_study.per_case: the starts' and the stable-stage runs' wall times of the case files, V and arc
+    apart, by hand from three made-up cases."""
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    for name, pocket, start, window in (("a", "v", 1.5, 0.75), ("b", "v", 2.0, 1.0), ("c", "arc", 4.0, 8.5)):
+        (cases / f"{name}.json").write_text(json.dumps({"row": {"pocket": pocket, "wall_s": window},
+                                                        "summary": {"start": {"wall_s": start}}}))
+    split = bm._study_split(tmp_path)
+    assert split == {"start_v_s": 3.5, "start_arc_s": 4.0, "window_v_s": 1.75, "window_arc_s": 8.5,
+                     "cases_v": 2, "cases_arc": 1}
