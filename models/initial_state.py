@@ -6,11 +6,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 from vpocket_crb.contact_callbacks.laws import hertz_elastic_force
 
 from .derived import Derived
 from .parameters import BearingParams
+from .root_finding import brent_root
 
 
 def _roller_radius(psi: float, u: float, d: Derived, f_cf: float) -> tuple[float, float]:
@@ -30,7 +30,7 @@ def _roller_radius(psi: float, u: float, d: Derived, f_cf: float) -> tuple[float
 
     lo = r_out - r - 1e-3
     hi = r_out - r + 1e-3
-    rho = brentq(balance, lo, hi, xtol=1e-15)
+    rho = brent_root(balance, lo, hi, xtol=1e-15)
     return rho, q(r_in + r - (rho + u * math.sin(psi)))
 
 
@@ -56,7 +56,7 @@ def quasi_static_state(p: BearingParams, d: Derived, speed_fraction: float = 1.0
         return total - load
 
     if load > 0.0:
-        u = brentq(ring_balance, -1e-4, 1e-3, xtol=1e-13)
+        u = brent_root(ring_balance, -1e-4, 1e-3, xtol=1e-13)
     else:
         u = 0.0
     n = z + 2
