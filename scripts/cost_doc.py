@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Render docs/model.md §10.4 (the cost table and the figures its prose quotes) from the committed
-benchmark files.
+"""Render docs/model.md §10.4 (the cost table and the figures its prose quotes) and the figures
+README.md quotes from the committed benchmark files.
 
     python scripts/benchmark.py --out out/benchmark
     cp out/benchmark/benchmark.json docs/data/benchmark.json   # the earlier one to benchmark_before.json
     python scripts/cost_doc.py            # rewrite the section
-    python scripts/cost_doc.py --check    # exit 1 if the page is not what the files give
+    python scripts/cost_doc.py --check    # exit 1 if a page is not what the files give
 """
 from __future__ import annotations
 
@@ -16,31 +16,37 @@ from pathlib import Path
 
 from vpocket_crb.models.safe_io import atomic_write_text
 
-from vpocket_crb.commands.benchmark import render_cost_doc
+from vpocket_crb.commands.benchmark import render_bench_values, render_cost_doc
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", type=Path, default=Path("docs/data"))
     ap.add_argument("--page", type=Path, default=Path("docs/model.md"))
-    ap.add_argument("--check", action="store_true", help="exit 1 if the page is not current")
+    ap.add_argument("--readme", type=Path, default=Path("README.md"))
+    ap.add_argument("--check", action="store_true", help="exit 1 if a page is not current")
     a = ap.parse_args(argv)
-    files = [a.data / "benchmark_before.json", a.data / "benchmark.json", a.page]
+    files = [a.data / "benchmark_before.json", a.data / "benchmark.json", a.page, a.readme]
     missing = [str(f) for f in files if not f.is_file()]
     if missing:
         print(f"cost_doc.py: error: missing {', '.join(missing)}", file=sys.stderr)
         return 2
     before, after = (json.loads(f.read_text(encoding="utf-8")) for f in files[:2])
-    page = a.page.read_text(encoding="utf-8")
-    new = render_cost_doc(page, before, after)
+    pages = {a.page: render_cost_doc, a.readme: lambda doc, _before, after: render_bench_values(doc, after)}
+    stale = {}
+    for path, render in pages.items():
+        old = path.read_text(encoding="utf-8")
+        new = render(old, before, after)
+        if new != old:
+            stale[path] = new
     if a.check:
-        if new != page:
-            print(f"cost_doc.py: {a.page} is not what the benchmark files give: run scripts/cost_doc.py",
+        for path in stale:
+            print(f"cost_doc.py: {path} is not what the benchmark files give: run scripts/cost_doc.py",
                   file=sys.stderr)
-            return 1
-        return 0
-    atomic_write_text(a.page, new)
-    print(f"cost section written into {a.page}")
+        return 1 if stale else 0
+    for path, new in stale.items():
+        atomic_write_text(path, new)
+        print(f"benchmark figures written into {path}")
     return 0
 
 

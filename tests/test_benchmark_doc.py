@@ -18,6 +18,9 @@ def test_cost_table_in_the_docs_matches_the_benchmark_files():
     block = doc.split("<!-- cost-table begin -->\n", 1)[1].split("<!-- cost-table end -->", 1)[0]
     assert block == bm.cost_table(before, after)
     assert doc == bm.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
+    readme = (ROOT / "README.md").read_text()
+    assert "<!-- bench:default_case_s -->" in readme
+    assert readme == bm.render_bench_values(readme, after)
     for key in ("bodies_only_ms_per_step", "empty_callback_ms_per_step", "ratio_model_to_empty_callback",
                 "ratio_ode_to_builtin", "default_case_wall_s", "crossing_ms_per_step", "full_study_wall_s"):
         assert key in after
@@ -36,6 +39,7 @@ def test_cost_values_by_hand():
     assert v["window_s"] == f"{52500 * 0.06e-3:.1f}" and v["window_floor_s"] == f"{52500 * 0.04e-3:.1f}"
     assert v["study_start_share"] == "65 %" and v["study_arc_share"] == "25 %"  # 130/200, 50/200
     assert v["arc_over_v"] == "4.0" and v["crossing_ratio"] == "1.50"
+    assert v["default_window_ms"] == "105" and v["default_case_s"] == "—"
 
 
 def test_study_estimate_by_hand(tmp_path, monkeypatch):

@@ -228,6 +228,36 @@ def end_to_end(out: Path) -> dict:
     return res
 
 
+# what a case imports (the modules of ``python scripts/run_case.py``), and what it no longer imports
+CASE_MODULES = ("vpocket_crb.commands.case", "vpocket_crb.models.case", "vpocket_crb.models.steady_start",
+                "vpocket_crb.models.exudyn_model", "vpocket_crb.models.ode_model", "vpocket_crb.models.plots")
+LEFT_OUT_MODULES = ("scipy.optimize",)
+
+
+def import_times(runs: int = 3) -> dict:
+    """Import times / s in fresh interpreters, best of ``runs``: the case's modules together
+    (``case_modules``), and each module of ``LEFT_OUT_MODULES`` imported after them (what it would
+    add to a case)."""
+    code = ("import importlib, sys, time\n"
+            "t0 = time.perf_counter()\n"
+            "for m in sys.argv[1].split(','): importlib.import_module(m)\n"
+            "t1 = time.perf_counter()\n"
+            "if sys.argv[2]: importlib.import_module(sys.argv[2])\n"
+            "print(t1 - t0, time.perf_counter() - t1)\n")
+    res: dict[str, float] = {}
+    for extra in ("", *LEFT_OUT_MODULES):
+        best = math.inf, math.inf
+        for _ in range(runs):
+            r = subprocess.run([sys.executable, "-c", code, ",".join(CASE_MODULES), extra], capture_output=True,
+                               text=True, cwd=ROOT, check=True)
+            best = min(best, tuple(float(x) for x in r.stdout.split()))
+        if extra:
+            res[f"{extra}_after_case_s"] = best[1]
+        else:
+            res["case_modules_s"] = best[0]
+    return res
+
+
 def _num(v: float | None, fmt: str) -> str:
     return "—" if v is None else format(v, fmt)
 
@@ -303,7 +333,14 @@ def cost_values(after: dict) -> dict[str, str]:
             "window_s": _num(steps * cpu["model"] * 1e-3 if "model" in cpu else None, ".1f"),
             "window_floor_s": _num(steps * after["crossing_ms_per_step"] * 1e-3
                                    if "crossing_ms_per_step" in after else None, ".1f"),
-            "arc_over_v": _num(cpu["ode_arc"] / cpu["ode"] if "ode" in cpu and "ode_arc" in cpu else None, ".1f")}
+            "arc_over_v": _num(cpu["ode_arc"] / cpu["ode"] if "ode" in cpu and "ode_arc" in cpu else None, ".1f"),
+            "default_case_s": _num(case.get("wall_s"), ".1f"),
+            "default_rest_s": _num(case.get("rest_wall_s"), ".1f"),
+            "default_start_s": _num(case.get("balanced_start_wall_s"), ".1f"),
+            "default_run_s": _num(case.get("final_run_wall_s"), ".1f"),
+            "default_window_ms": _num(1e3 * case["simulated_s"] if "simulated_s" in case else None, ".0f"),
+            "case_imports_s": _num(after.get("imports", {}).get("case_modules_s"), ".2f"),
+            "scipy_optimize_s": _num(after.get("imports", {}).get("scipy.optimize_after_case_s"), ".2f")}
     total = sum(split.get(f"{a}_{b}_s", 0.0) for a in ("start", "window") for b in ("v", "arc"))
     if total > 0.0:
         start = split["start_v_s"] + split["start_arc_s"]
@@ -314,18 +351,23 @@ def cost_values(after: dict) -> dict[str, str]:
     return vals
 
 
+def render_bench_values(doc: str, after: dict) -> str:
+    """``doc`` with every ``<!-- bench:NAME -->…<!-- /bench -->`` marker filled from ``cost_values(after)``."""
+    vals = cost_values(after)
+
+    def rep(m: re.Match[str]) -> str:
+        if m.group(1) not in vals:
+            raise KeyError(f"no benchmark value {m.group(1)!r} for a bench marker")
+        return f"<!-- bench:{m.group(1)} -->{vals[m.group(1)]}<!-- /bench -->"
+    return re.sub(r"<!-- bench:([a-z_]+) -->.*?<!-- /bench -->", rep, doc, flags=re.S)
+
+
 def render_cost_doc(doc: str, before: dict, after: dict) -> str:
     """docs/model.md with §10.4's table and quoted values rendered from the two benchmark files."""
     head, rest = doc.split("<!-- cost-table begin -->\n", 1)
     _, tail = rest.split("<!-- cost-table end -->", 1)
     doc = head + "<!-- cost-table begin -->\n" + cost_table(before, after) + "<!-- cost-table end -->" + tail
-    vals = cost_values(after)
-
-    def rep(m: re.Match[str]) -> str:
-        if m.group(1) not in vals:
-            raise KeyError(f"no benchmark value {m.group(1)!r} for the marker in docs/model.md")
-        return f"<!-- bench:{m.group(1)} -->{vals[m.group(1)]}<!-- /bench -->"
-    return re.sub(r"<!-- bench:([a-z_]+) -->.*?<!-- /bench -->", rep, doc, flags=re.S)
+    return render_bench_values(doc, after)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -365,6 +407,10 @@ def main(argv: list[str] | None = None) -> int:
     runs = [end_to_end(a.out / "default_case") for _ in range(1 if a.quick else E2E_RUNS)]
     e2e = min(runs, key=lambda r: r["wall_s"])
     e2e["wall_s_all_runs"] = [r["wall_s"] for r in runs]
+    # what is neither the balanced start nor the Exudyn run: imports, model set-up, figures, files
+    e2e["rest_wall_s"] = e2e["wall_s"] - (e2e["balanced_start_wall_s"] or 0.0) - e2e["final_run_wall_s"]
+    print("import times ...", file=sys.stderr)
+    imports = import_times(1 if a.quick else 3)
     estimate = study_estimate(best_cpu, a.step, e2e["balanced_start_simulated_s"] or 0.0)
     result = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_average": os.getloadavg()},
@@ -385,7 +431,7 @@ def main(argv: list[str] | None = None) -> int:
         "wall_ratios": {"model_to_empty_callback": best["model"] / best["empty_callback"],
                         "ode_to_builtin": best["ode"] / best["builtin"]},
         "default_case_wall_s": e2e["wall_s"], "default_case_cpu_s": e2e["cpu_s"], "peak_rss_mb": e2e["peak_rss_mb"],
-        "default_case": e2e, "full_study_estimate": estimate,
+        "default_case": e2e, "imports": imports, "full_study_estimate": estimate,
     }
     if not (a.quick or a.no_study):
         print("full study ...", file=sys.stderr)
