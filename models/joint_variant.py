@@ -72,6 +72,7 @@ RXYZ_OUT_OF_PLANE = (2, 3, 4)
 _kernel = bf.bearing_forces
 _N_REC = bf.N_REC
 _N_GREC = bf.N_GREC
+_P_Z = bf.P_Z
 
 _SOLVERS = {
     "generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha,
@@ -118,7 +119,7 @@ def planar_jacobian(t: float, q: np.ndarray, qd: np.ndarray, par: np.ndarray, n_
     the accumulator coordinates (j >= n_body) do not enter the forces.  Writes J in place
     (rows: all kernel outputs, including the accumulator powers)."""
     n = J.shape[0]
-    z = int(par[0])
+    z = int(par[_P_Z])
     F0 = np.zeros(n)
     F1 = np.zeros(n)
     rec = np.zeros((z, _N_REC))

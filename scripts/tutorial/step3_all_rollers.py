@@ -80,16 +80,26 @@ NAME = "step3_all_rollers"
 
 # %%
 # ---------------------------------------------------------------------- compiled kernel
+# A compiled function takes arrays, not dicts: the kernel's parameters travel in one float array, and
+# these names say which slot holds what (numba reads module-level integers as constants)
+PAR_NAMES = ("z", "r", "R_in", "R_out", "K", "C", "A", "B", "Cc", "D", "v_reg", "m_roller", "m_ring", "g", "W")
+(PAR_Z, PAR_R, PAR_R_IN, PAR_R_OUT, PAR_K, PAR_C, PAR_A, PAR_B, PAR_CC, PAR_D, PAR_VREG,
+ PAR_M_ROLLER, PAR_M_RING, PAR_G, PAR_W) = range(len(PAR_NAMES))
+# the columns of the per-roller record: normal force, traction force and slip, inner then outer contact
+REC_FN_IN, REC_FT_IN, REC_U_IN, REC_FN_OUT, REC_FT_OUT, REC_U_OUT = range(6)
+N_REC = 6
+
+
 @numba.njit(cache=True)
 def raceway_kernel(q, qd, par, F, rec):  # noqa: ANN001, ANN201 - numba kernel
     """Generalized forces of all nodes [ring, rollers 1..Z]: both raceway contacts of every roller
     (the same law as step 2's ``raceway_contacts``), gravity, the radial load, the drive torque.
 
-    par = [Z, r, R_in, R_out, K, C, A, B, Cc, D, v_reg, m_roller, m_ring, g, W]; rec (Z, 6) gets
-    [Fn_in, Ft_in, u_in, Fn_out, Ft_out, u_out]; returns the drive torque."""
-    z = int(par[0])
-    r, R_in, R_out, K, C = par[1], par[2], par[3], par[4], par[5]
-    A, B, Cc, D, vreg = par[6], par[7], par[8], par[9], par[10]
+    par holds the values named by ``PAR_NAMES``; rec (Z, N_REC) gets the columns ``REC_*``; returns
+    the drive torque."""
+    z = int(par[PAR_Z])
+    r, R_in, R_out, K, C = par[PAR_R], par[PAR_R_IN], par[PAR_R_OUT], par[PAR_K], par[PAR_C]
+    A, B, Cc, D, vreg = par[PAR_A], par[PAR_B], par[PAR_CC], par[PAR_D], par[PAR_VREG]
     F[:] = 0.0
     xi, yi, vxi, vyi, wi = q[0], q[1], qd[0], qd[1], qd[2]
     for j in range(z):
@@ -109,7 +119,7 @@ def raceway_kernel(q, qd, par, F, rec):  # noqa: ANN001, ANN201 - numba kernel
         F[0] -= gx
         F[1] -= gy
         F[2] += (R_in * nx) * (-gy) - (R_in * ny) * (-gx)
-        rec[j, 0], rec[j, 1], rec[j, 2] = fn, ft, u
+        rec[j, REC_FN_IN], rec[j, REC_FT_IN], rec[j, REC_U_IN] = fn, ft, u
         # outer contact (fixed ring at the origin)
         dist = math.sqrt(x * x + y * y)
         nx, ny = x / dist, y / dist
@@ -118,10 +128,10 @@ def raceway_kernel(q, qd, par, F, rec):  # noqa: ANN001, ANN201 - numba kernel
         ft = traction_coefficient(u, A, B, Cc, D, vreg) * fn
         gx, gy = -fn * nx + ft * ny, -fn * ny - ft * nx
         F[k] += gx
-        F[k + 1] += gy - par[11] * par[13]  # + gravity
+        F[k + 1] += gy - par[PAR_M_ROLLER] * par[PAR_G]  # + gravity
         F[k + 2] += (r * nx) * gy - (r * ny) * gx
-        rec[j, 3], rec[j, 4], rec[j, 5] = fn, ft, u
-    F[1] -= par[12] * par[13] + par[14]  # ring weight and radial load
+        rec[j, REC_FN_OUT], rec[j, REC_FT_OUT], rec[j, REC_U_OUT] = fn, ft, u
+    F[1] -= par[PAR_M_RING] * par[PAR_G] + par[PAR_W]  # ring weight and radial load
     m_drive = -F[2]  # prescribed ring speed: the drive torque cancels every other moment
     F[2] = 0.0
     return m_drive
@@ -188,10 +198,12 @@ def build(p: BearingParams, python_loads: bool, quasi_static_start: bool = True)
             initialVelocities=[-w_c * rho * math.sin(psi), w_c * rho * math.cos(psi), w_r])))
         mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=nodes[-1], mass=d.roller_mass_kg,
                                             inertia=d.roller_inertia_kg_m2))
-    par = np.array([z, c["r"], c["R_in"], c["R_out"], c["K"], c["C"], c["A"], c["B"], c["Cc"], c["D"], c["v_reg"],
-                    d.roller_mass_kg, d.inner_ring_mass_kg, p.operating.gravity, p.operating.radial_load])
+    values = {"z": z, **{k: c[k] for k in ("r", "R_in", "R_out", "K", "C", "A", "B", "Cc", "D", "v_reg")},
+              "m_roller": d.roller_mass_kg, "m_ring": d.inner_ring_mass_kg, "g": p.operating.gravity,
+              "W": p.operating.radial_load}
+    par = np.array([values[name] for name in PAR_NAMES])
     F = np.zeros(3 * (z + 1))
-    rec = np.zeros((z, 6))
+    rec = np.zeros((z, N_REC))
     sysdata = mbs.systemData
     if not python_loads:
         def force_callback(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> np.ndarray:
@@ -291,7 +303,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     q = np.asarray(model["record"]["q"])
     qd = np.asarray(model["record"]["qd"])
     F = np.zeros(3 * (z + 1))
-    recs = np.zeros((len(t), z, 6))
+    recs = np.zeros((len(t), z, N_REC))
     drive = np.zeros(len(t))
     for i in range(len(t)):
         drive[i] = raceway_kernel(q[i], qd[i], par, F, recs[i])
@@ -311,7 +323,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     psi_grid = np.radians(np.linspace(-180.0, 180.0, 361))
     grid = np.array([roller_equilibrium(pp, u_qs, c, f_cf)[:2] for pp in psi_grid])
     qin_grid, qout_grid = grid[:, 0], grid[:, 1]
-    vertical = -np.sum(recs[:, :, 0] * np.sin(np.radians(psi)), axis=1)  # sum of inner forces, upwards
+    vertical = -np.sum(recs[:, :, REC_FN_IN] * np.sin(np.radians(psi)), axis=1)  # sum of inner forces, upwards
     res = {
         "t_end_s": float(t[-1]),
         "ms_per_step_python_loads": ms_python,
@@ -320,9 +332,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         "python_vs_compiled_max_dq_m": agree,
         "ring_drop_um": float(-np.mean(q[late, 1]) * 1e6),
         "ring_drop_quasi_static_um": u_qs * 1e6,
-        "max_inner_force_N": float(np.max(recs[late, :, 0])),
+        "max_inner_force_N": float(np.max(recs[late, :, REC_FN_IN])),
         "max_inner_force_quasi_static_N": float(np.max(qin_grid)),
-        "inner_forces_now_rms_dev_N": float(np.sqrt(np.mean((recs[-1, :, 0] - qin_now) ** 2))),
+        "inner_forces_now_rms_dev_N": float(np.sqrt(np.mean((recs[-1, :, REC_FN_IN] - qin_now) ** 2))),
         "inner_forces_vertical_N": float(np.mean(vertical[late])),
         "ring_load_N": ring_load,
         "centrifugal_force_N": f_cf,
@@ -333,9 +345,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     g = fig.add_gridspec(2, 3, height_ratios=[1.3, 1.0])
     ax = fig.add_subplot(g[0, :])
     sel = np.flatnonzero(late)
-    ax.plot(psi[sel].ravel(), recs[sel, :, 3].ravel(), ".", ms=2, color="tab:red", alpha=0.5,
+    ax.plot(psi[sel].ravel(), recs[sel, :, REC_FN_OUT].ravel(), ".", ms=2, color="tab:red", alpha=0.5,
             label="outer contact, Exudyn (all samples of the second half)")
-    ax.plot(psi[sel].ravel(), recs[sel, :, 0].ravel(), ".", ms=2, color="tab:green", alpha=0.5,
+    ax.plot(psi[sel].ravel(), recs[sel, :, REC_FN_IN].ravel(), ".", ms=2, color="tab:green", alpha=0.5,
             label="inner contact, Exudyn")
     ax.plot(np.degrees(psi_grid), qout_grid, color="darkred", lw=1.5, label="outer, quasi-static")
     ax.plot(np.degrees(psi_grid), qin_grid, color="darkgreen", lw=1.5, label="inner, quasi-static")
@@ -403,7 +415,7 @@ def exercise(load: float = LOAD, radial_clearance: float | None = None, t_end: f
     z, c, d, par = model["z"], model["c"], model["d"], model["par"]
     t = np.asarray(model["record"]["t"])
     q, qd = np.asarray(model["record"]["q"]), np.asarray(model["record"]["qd"])
-    F, recs = np.zeros(3 * (z + 1)), np.zeros((len(t), z, 6))
+    F, recs = np.zeros(3 * (z + 1)), np.zeros((len(t), z, N_REC))
     for i in range(len(t)):
         raceway_kernel(q[i], qd[i], par, F, recs[i])
     qr = q.reshape(len(t), z + 1, 3)
@@ -412,7 +424,7 @@ def exercise(load: float = LOAD, radial_clearance: float | None = None, t_end: f
     ring_load = load + d.inner_ring_mass_kg * p.operating.gravity
     return {"ring_drop_um": float(-np.mean(q[late, 1]) * 1e6),
             "ring_drop_quasi_static_um": ring_drop(psi[-1], c, d.centrifugal_force_N, ring_load) * 1e6,
-            "inner_forces_vertical_N": float(np.mean(-np.sum(recs[late, :, 0] * np.sin(psi[late]), axis=1))),
+            "inner_forces_vertical_N": float(np.mean(-np.sum(recs[late, :, REC_FN_IN] * np.sin(psi[late]), axis=1))),
             "ring_load_N": ring_load}
 
 
