@@ -44,7 +44,8 @@ def test_prose_speaks_of_the_project_alone():
 def test_licence_citation_changelog():
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     licence = (ROOT / "LICENSE").read_text()
-    assert meta["license"]["text"] == "BSD-3-Clause" and "BSD 3-Clause License" in licence
+    assert meta["license"] == "BSD-3-Clause" and meta["license-files"] == ["LICENSE"]
+    assert "BSD 3-Clause License" in licence
     assert "the vpocket-crb authors" in licence
     yaml = pytest.importorskip("yaml")  # the test extra installs it
     cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
