@@ -39,7 +39,9 @@ def test_cost_values_by_hand():
     assert v["window_s"] == f"{52500 * 0.06e-3:.1f}" and v["window_floor_s"] == f"{52500 * 0.04e-3:.1f}"
     assert v["study_start_share"] == "65 %" and v["study_arc_share"] == "25 %"  # 130/200, 50/200
     assert v["arc_over_v"] == "4.0" and v["crossing_ratio"] == "1.50"
-    assert v["default_window_ms"] == "105" and v["default_case_s"] == "—"
+    assert v["default_window_ms"] == "105" and v["default_case_s"] == "—" and v["default_floor_s"] == "—"
+    after["default_case"].update(balanced_start_wall_s=1.5, rest_wall_s=2.0)
+    assert bm.cost_values(after)["default_floor_s"] == f"{52500 * 0.04e-3 + 1.5 + 2.0:.1f}"
 
 
 def test_study_estimate_by_hand(tmp_path, monkeypatch):
@@ -89,9 +91,22 @@ def test_study_split_adds_the_case_files_by_part_and_shape(tmp_path):
     apart, by hand from three made-up cases."""
     cases = tmp_path / "cases"
     cases.mkdir()
+    bursts = {"a": [0.015, 0.015, 0.04, 0.06], "b": [0.015, 0.04, 0.04, 0.06, 0.06], "c": [0.015]}
+    simulated = {"a": 0.23, "b": 0.315, "c": 0.115}  # the bursts plus one or two 0.1 s settling runs
     for name, pocket, start, window in (("a", "v", 1.5, 0.75), ("b", "v", 2.0, 1.0), ("c", "arc", 4.0, 8.5)):
+        its = [{"burst_s": b} for b in bursts[name]]
         (cases / f"{name}.json").write_text(json.dumps({"row": {"pocket": pocket, "wall_s": window},
-                                                        "summary": {"start": {"wall_s": start}}}))
+                                                        "summary": {"start": {"wall_s": start, "iterations": its,
+                                                                              "simulated_s": simulated[name]}}}))
     split = bm._study_split(tmp_path)
+    phases = split.pop("start_simulated_s")
     assert split == {"start_v_s": 3.5, "start_arc_s": 4.0, "window_v_s": 1.75, "window_arc_s": 8.5,
                      "cases_v": 2, "cases_arc": 1}
+    assert phases == pytest.approx({"bracket": 4 * 0.015, "refine": 3 * 0.04, "accept": 3 * 0.06, "settle": 0.3},
+                                   abs=1e-12)
+    # a warm start would skip the search (bracket and refinement): the study less that share of its starts
+    after = {"full_study_wall_s": 100.0, "full_study": {"per_case": {**split, "start_simulated_s": phases}}}
+    search = (0.06 + 0.12) / 0.66
+    start_share = 7.5 / 17.75
+    assert bm.cost_values(after)["study_perfect_hint_s"] == f"{100.0 * (1 - search * start_share):.0f}"
+    assert bm.cost_values(after)["start_settle_share"] == f"{100 * 0.3 / 0.66:.0f} %"

@@ -168,18 +168,40 @@ def full_study(out: Path, workers: int = 2) -> dict:
             "returncode": r.returncode, "engine": DEFAULT_RUN_OPTIONS["engine"], "per_case": _study_split(out)}
 
 
+def _start_phases() -> dict[float, str]:
+    """The phase of a balanced start's burst by its duration / s: the defaults of
+    :func:`~vpocket_crb.models.steady_start.balanced_start` (bracketing, refinement, acceptance)."""
+    import inspect
+
+    from vpocket_crb.models.steady_start import balanced_start
+
+    d = {k: v.default for k, v in inspect.signature(balanced_start).parameters.items()}
+    return {d["bracket_burst"]: "bracket", d["burst"]: "refine", d["accept_burst"]: "accept"}
+
+
 def _study_split(out: Path) -> dict:
     """Wall seconds the study's cases spent in their balanced starts and in their stable-stage runs,
-    V and arc pocket apart (from the case files; their sum over the workers is the study's CPU)."""
-    split = {f"{part}_{shape}_s": 0.0 for part in ("start", "window") for shape in ("v", "arc")}
+    V and arc pocket apart (from the case files; their sum over the workers is the study's CPU), and the
+    simulated seconds of the starts by phase (``start_simulated_s``: bracketing, refinement and
+    acceptance bursts, and the settling runs, the rest)."""
+    split: dict = {f"{part}_{shape}_s": 0.0 for part in ("start", "window") for shape in ("v", "arc")}
     split.update(cases_v=0, cases_arc=0)
+    phases = _start_phases()
+    sim = dict.fromkeys((*phases.values(), "settle"), 0.0)
     for path in sorted((out / "cases").glob("*.json")):
         doc = json.loads(path.read_text(encoding="utf-8"))
         summary = doc.get("summary") or {}
+        start = summary.get("start") or {}
         shape = "arc" if (doc.get("row") or {}).get("pocket") == "arc" else "v"
         split[f"cases_{shape}"] += 1
         split[f"window_{shape}_s"] += float((doc.get("row") or {}).get("wall_s") or 0.0)
-        split[f"start_{shape}_s"] += float(((summary.get("start") or {}).get("wall_s")) or 0.0)
+        split[f"start_{shape}_s"] += float(start.get("wall_s") or 0.0)
+        bursts = 0.0
+        for it in start.get("iterations") or []:
+            sim[phases[it["burst_s"]]] += it["burst_s"]
+            bursts += it["burst_s"]
+        sim["settle"] += float(start.get("simulated_s") or 0.0) - bursts
+    split["start_simulated_s"] = sim
     return split
 
 
@@ -206,6 +228,8 @@ def end_to_end(out: Path) -> dict:
            "balanced_start_bursts": len(s["start"].get("iterations") or []),
            "balanced_cage_speed_rad_s": s["start"].get("balanced_cage_speed_rad_s"),
            "final_run_wall_s": s["wall_s"], "final_run_ms_per_step": s["ms_per_step"]}
+    # what is neither the balanced start nor the Exudyn run: imports, model set-up, figures, files
+    res["rest_wall_s"] = wall - (res["balanced_start_wall_s"] or 0.0) - res["final_run_wall_s"]
     if REFERENCE.is_file():
         ref = json.loads(REFERENCE.read_text())
         runs = ref["runs"].values()
@@ -341,13 +365,28 @@ def cost_values(after: dict) -> dict[str, str]:
             "default_window_ms": _num(1e3 * case["simulated_s"] if "simulated_s" in case else None, ".0f"),
             "case_imports_s": _num(after.get("imports", {}).get("case_modules_s"), ".2f"),
             "scipy_optimize_s": _num(after.get("imports", {}).get("scipy.optimize_after_case_s"), ".2f")}
+    # the default case with the Exudyn kernel at no cost: the window at the crossing's cost per step,
+    # the balanced start and the rest as measured
+    parts = (steps * after.get("crossing_ms_per_step", math.nan) * 1e-3, case.get("balanced_start_wall_s"),
+             case.get("rest_wall_s"))
+    vals["default_floor_s"] = _num(sum(parts) if None not in parts and math.isfinite(sum(parts)) else None, ".1f")
     total = sum(split.get(f"{a}_{b}_s", 0.0) for a in ("start", "window") for b in ("v", "arc"))
+    phases = split.get("start_simulated_s") or {}
+    sim_total = sum(phases.values())
+    vals.update(dict.fromkeys(("study_start_share", "study_arc_share", "start_search_share", "start_accept_share",
+                               "start_settle_share", "study_perfect_hint_s"), "—"))
     if total > 0.0:
         start = split["start_v_s"] + split["start_arc_s"]
         arc = split["start_arc_s"] + split["window_arc_s"]
         vals.update(study_start_share=f"{100 * start / total:.0f} %", study_arc_share=f"{100 * arc / total:.0f} %")
-    else:
-        vals.update(study_start_share="—", study_arc_share="—")
+        if sim_total > 0.0 and "full_study_wall_s" in after:
+            # the bracketing and the refinement find the root; a start that knew it would skip them
+            # (its wall time taken as proportional to its simulated time: one model, one step)
+            search = (phases["bracket"] + phases["refine"]) / sim_total
+            vals.update(start_search_share=f"{100 * search:.0f} %",
+                        start_accept_share=f"{100 * phases['accept'] / sim_total:.0f} %",
+                        start_settle_share=f"{100 * phases['settle'] / sim_total:.0f} %",
+                        study_perfect_hint_s=f"{after['full_study_wall_s'] * (1.0 - search * start / total):.0f}")
     return vals
 
 
@@ -407,8 +446,6 @@ def main(argv: list[str] | None = None) -> int:
     runs = [end_to_end(a.out / "default_case") for _ in range(1 if a.quick else E2E_RUNS)]
     e2e = min(runs, key=lambda r: r["wall_s"])
     e2e["wall_s_all_runs"] = [r["wall_s"] for r in runs]
-    # what is neither the balanced start nor the Exudyn run: imports, model set-up, figures, files
-    e2e["rest_wall_s"] = e2e["wall_s"] - (e2e["balanced_start_wall_s"] or 0.0) - e2e["final_run_wall_s"]
     print("import times ...", file=sys.stderr)
     imports = import_times(1 if a.quick else 3)
     estimate = study_estimate(best_cpu, a.step, e2e["balanced_start_simulated_s"] or 0.0)
