@@ -29,8 +29,9 @@ import math
 import os
 import shutil
 import socket
+import sys
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -131,6 +132,35 @@ def atomic_write_bytes(path: str | Path, data: bytes, mode: int = FILE_MODE) -> 
 def atomic_write_text(path: str | Path, text: str, mode: int = FILE_MODE) -> Path:
     """Write ``text`` (UTF-8, newlines as given) to ``path`` atomically; see :func:`atomic_write_bytes`."""
     return atomic_write_bytes(path, text.encode("utf-8"), mode)
+
+
+def update_generated_pages(pages: Mapping[Path, str], check: bool, script: str) -> int:
+    """Write or check pages generated from committed data (``scripts/*_tables.py``, ``scripts/cost_doc.py``).
+
+    Parameters
+    ----------
+    pages : mapping of Path to str
+        Each page and the text it should hold.
+    check : bool
+        Only compare: name every page whose file is missing or differs, on stderr.
+    script : str
+        The script that regenerates them, for the messages (``scripts/cost_doc.py``).
+
+    Returns
+    -------
+    int
+        The exit code: 1 when ``check`` finds a page out of date, else 0. Without ``check`` every page
+        that differs is written atomically and named on stdout; the others are not touched.
+    """
+    stale = [p for p, text in pages.items() if not p.is_file() or p.read_text(encoding="utf-8") != text]
+    if check:
+        for p in stale:
+            print(f"{Path(script).name}: {p} is not what its data give: run {script}", file=sys.stderr)
+        return 1 if stale else 0
+    for p in stale:
+        atomic_write_text(p, pages[p])
+        print(f"written {p}")
+    return 0
 
 
 # -- output folders --------------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.safe_io import update_generated_pages
 
 from vpocket_crb.commands.benchmark import render_bench_values, render_cost_doc
 
@@ -32,23 +32,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"cost_doc.py: error: missing {', '.join(missing)}", file=sys.stderr)
         return 2
     before, after = (json.loads(f.read_text(encoding="utf-8")) for f in files[:2])
-    pages = {a.page: render_cost_doc, a.readme: lambda doc, _before, after: render_bench_values(doc, after)}
-    stale = {}
-    for path, render in pages.items():
-        old = path.read_text(encoding="utf-8")
-        new = render(old, before, after)
-        if new != old:
-            stale[path] = new
-    if a.check:
-        for path in stale:
-            print(f"cost_doc.py: {path} is not what the benchmark files give: run scripts/cost_doc.py",
-                  file=sys.stderr)
-        return 1 if stale else 0
-    for path, new in stale.items():
-        atomic_write_text(path, new)
-        print(f"benchmark figures written into {path}")
-    return 0
-
+    page, readme = (p.read_text(encoding="utf-8") for p in (a.page, a.readme))
+    return update_generated_pages({a.page: render_cost_doc(page, before, after),
+                                   a.readme: render_bench_values(readme, after)}, a.check, "scripts/cost_doc.py")
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -13,11 +13,11 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
-import sys
 from pathlib import Path
 
 from vpocket_crb.models.derived import PALMGREN_C, PALMGREN_E_STAR_REF_N_MM2, Derived, derive
 from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.safe_io import update_generated_pages
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -128,15 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="only compare with --out; exit 1 when it differs")
     args = ap.parse_args(argv)
     text = build()
-    if args.check:
-        same = args.out.is_file() and args.out.read_text() == text
-        print(f"{args.out} is {'up to date' if same else 'out of date: run scripts/parameter_table.py'}",
-              file=sys.stdout if same else sys.stderr)
-        return 0 if same else 1
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
-    print(f"wrote {args.out}")
-    return 0
+    return update_generated_pages({args.out: text}, args.check, "scripts/parameter_table.py")
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from vpocket_crb.models.orthogonal import l16_design, range_analysis
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.safe_io import update_generated_pages
 
 # the paper's Tables 5 (100 N) and 6 (900 N), 24 000 r/min, in run order (alpha slow, beta fast), W
 PAPER_TABLE_5 = (881.74, 821.74, 1003.28, 1073.89, 1193.65, 1050.81, 1001.21, 1171.45,
@@ -287,15 +287,7 @@ def main(argv: list[str] | None = None) -> int:
                     agreement_converged=f"{agreement['converged_both']}",
                     agreement_exceptions=agreement_exceptions(read(a.data / "engine_agreement.csv")))
     page = fill_values(page, vals)
-    if a.check:
-        if page != a.page.read_text():
-            print(f"results_tables.py: {a.page} is not what the CSVs give: run scripts/results_tables.py",
-                  file=sys.stderr)
-            return 1
-        return 0
-    atomic_write_text(a.page, page)
-    print(f"tables written into {a.page}")
-    return 0
+    return update_generated_pages({a.page: page}, a.check, "scripts/results_tables.py")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from vpocket_crb.models import uncertainty as uq
+from vpocket_crb.models.safe_io import update_generated_pages
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -222,15 +223,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     old = a.page.read_text(encoding="utf-8")
     new = fill(old, tables(a.data))
-    if a.check:
-        if new != old:
-            print(f"{a.page} is not up to date: run scripts/uncertainty_tables.py", file=sys.stderr)
-            return 1
-        return 0
-    if new != old:
-        a.page.write_text(new, encoding="utf-8")
-    print(a.page)
-    return 0
+    return update_generated_pages({a.page: new}, a.check, "scripts/uncertainty_tables.py")
 
 
 if __name__ == "__main__":

@@ -142,3 +142,23 @@ def test_failed_run_never_replaces_a_good_result(workdir, monkeypatch, capsys):
     assert case_cmd.main(["--rollers", "3", "--t-end", "0.001", "--out", "fresh", "--quiet"]) == 1
     written = strict_load((workdir / "fresh" / "summary.json").read_text())
     assert written["failed"].startswith("energy residual") and written["power_loss_W"]["total"] is None
+
+
+def test_generated_pages_checked_and_written_only_where_stale(tmp_path, capsys):
+    """update_generated_pages: --check names the stale pages (a missing one too) and writes nothing; a write
+    replaces only what differs."""
+    from vpocket_crb.models.safe_io import update_generated_pages
+
+    same, old, missing = tmp_path / "same.md", tmp_path / "old.md", tmp_path / "missing.md"
+    same.write_text("a\n", encoding="utf-8")
+    old.write_text("b\n", encoding="utf-8")
+    os.utime(same, (1_000_000, 1_000_000))
+    pages = {same: "a\n", old: "B\n", missing: "c\n"}
+    assert update_generated_pages(pages, True, "scripts/x.py") == 1
+    err = capsys.readouterr().err
+    assert str(old) in err and str(missing) in err and str(same) not in err and "run scripts/x.py" in err
+    assert old.read_text(encoding="utf-8") == "b\n" and not missing.exists()
+    assert update_generated_pages(pages, False, "scripts/x.py") == 0
+    assert [p.read_text(encoding="utf-8") for p in pages] == ["a\n", "B\n", "c\n"]
+    assert same.stat().st_mtime == 1_000_000  # not rewritten
+    assert update_generated_pages(pages, True, "scripts/x.py") == 0
