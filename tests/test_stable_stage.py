@@ -46,6 +46,36 @@ def test_geyer_se_matches_ar1_closed_form():
         assert tau == pytest.approx((1 + phi) / (1 - phi), rel=0.10)
 
 
+def test_geyer_initial_monotone_sequence_by_hand():
+    """Geyer's estimator from its definition on a short integer series whose positive pair sums rise
+    once (0.81, 0.37, 0.49 N^2): direct-sum autocovariances, the initial positive sequence cut at the
+    first non-positive pair, then clipped to its running minimum."""
+    x = [0, 0, 0, -1, 3, -1, 1, -1, 0, 3, -2, 1]
+    n = len(x)
+    mean = sum(x) / n
+    d = [v - mean for v in x]
+    gamma = [math.fsum(d[i] * d[i + j] for i in range(n - j)) / n for j in range(n)]
+    pairs = [gamma[2 * m] + gamma[2 * m + 1] for m in range(n // 2)]
+    positive = pairs[:next(m for m, p in enumerate(pairs) if p <= 0.0)]
+    monotone = [min(positive[:m + 1]) for m in range(len(positive))]
+    assert monotone != positive  # the clipping matters for this series
+    var = max(-gamma[0] + 2.0 * math.fsum(monotone), gamma[0] / n)
+    m, se, tau = ss.mean_and_se(np.array(x, dtype=float))
+    assert m == pytest.approx(mean, rel=1e-15)
+    assert se == pytest.approx(math.sqrt(var / n), rel=1e-12)
+    assert tau == pytest.approx(var / gamma[0], rel=1e-12)
+
+
+def test_batch_means_se_by_hand():
+    """20 batches of 5 constant values k^2 (k = 0..19) after 3 leading values that are dropped: the
+    error is the sample standard deviation of the k^2 (n - 1 in the denominator) over sqrt(20)."""
+    y = np.concatenate([[1e6, -1e6, 7.0], np.repeat(np.arange(20.0) ** 2, 5)])
+    b = [k * k for k in range(20)]
+    bbar = math.fsum(b) / 20
+    expected = math.sqrt(math.fsum((v - bbar) ** 2 for v in b) / 19 / 20)
+    assert ss.batch_means_se(y) == pytest.approx(expected, rel=1e-12)
+
+
 def test_reported_se_covers_the_exact_mean():
     """The reported SE (larger of Geyer and 20 batch means) is near the closed form and a mean lies
     within 2 SE of the exact value (0) in about 95 % of independent AR(1) records."""

@@ -20,7 +20,9 @@ from vpocket_crb.models.thermal import (
     bearing_network,
     blok_partition,
     cylinder_wall_resistance,
+    fin_conductance,
     flat_plate_h,
+    hertz_half_width,
     load_thermal_toml,
     moving_band_conductance,
     parker_oil_fraction,
@@ -91,6 +93,27 @@ def test_cylinder_wall_and_moving_band_by_hand():
     tc = 2 * b / v
     mean_rise = quad(lambda t: 2 * q * math.sqrt(kappa * t / math.pi) / k, 0.0, tc, epsabs=0.0, epsrel=1e-12)[0] / tc
     assert moving_band_conductance(b, l, v, k, kappa) == pytest.approx(q * 2 * b * l / mean_rise, rel=1e-9)
+
+
+def test_fin_conductance_by_hand_and_its_limits():
+    """Adiabatic-tip fin (Incropera & DeWitt, Table 3.4 B): h = 50 W/(m^2 K), P = 0.1 m, k = 50 W/(m K),
+    A = 1e-4 m^2, L = 0.02 m give m = sqrt(1000)/m, G = sqrt(0.025) tanh(0.02 sqrt(1000)); a short fin
+    is its whole surface at the base temperature (h P L), a long one sqrt(h P k A)."""
+    assert fin_conductance(50.0, 0.1, 50.0, 1e-4, 0.02) == pytest.approx(
+        math.sqrt(0.025) * math.tanh(0.02 * math.sqrt(1000.0)), rel=1e-14)
+    assert fin_conductance(50.0, 0.1, 50.0, 1e-4, 1e-5) == pytest.approx(50.0 * 0.1 * 1e-5, rel=1e-6)
+    assert fin_conductance(50.0, 0.1, 50.0, 1e-4, 2.0) == pytest.approx(math.sqrt(0.025), rel=1e-12)
+    assert fin_conductance(0.0, 0.1, 50.0, 1e-4, 0.02) == 0.0
+
+
+def test_hertz_half_width_against_the_peak_pressure():
+    """Line contact (Johnson, Contact Mechanics, eqs. 4.43 and 4.45): the peak pressure 2 w / (pi b) of
+    the half-width must equal sqrt(w E* / (pi R)), w the load per length; no load, no band."""
+    load, length, radius, e_star = 900.0, 0.007, 0.0042, 1.137e11
+    b = hertz_half_width(load, length, radius, e_star)
+    w = load / length
+    assert 2.0 * w / (math.pi * b) == pytest.approx(math.sqrt(w * e_star / (math.pi * radius)), rel=1e-14)
+    assert hertz_half_width(0.0, length, radius, e_star) == 0.0
 
 
 def test_blok_partition():
