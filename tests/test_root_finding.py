@@ -25,6 +25,8 @@ FUNCTIONS = {
     "root at the left end": (lambda x: x * (x + 3.0), 0.0, 1.0),
     "root at the right end": (lambda x: x - 2.0, -5.0, 2.0),
     "hertz-like": (lambda x: 5e9 * max(x, 0.0) ** (10 / 9) - 120.0, -1e-4, 1e-4),
+    # at the coarse tolerances a trial step falls between 3 |half bracket| - tol and 3 |half bracket|
+    "weak cubic": (lambda x: 0.0044 * (x - 1.74) * (x - 0.25) * (x + 1.18) + 0.01 * x, -3.5, 4.0),
 }
 
 
