@@ -53,3 +53,22 @@ def test_licence_citation_changelog():
     titles = " ".join(r["title"] for r in cff["references"])
     assert "V-shaped pocket cylindrical roller bearing" in titles and "Exudyn" in titles
     assert f"## {meta['version']}" in (ROOT / "CHANGELOG.md").read_text()
+
+
+def test_second_mutation_round_page_matches_its_csv():
+    """docs/test_quality.md's second-round table and score are those of docs/data/mutation_units.csv."""
+    import csv
+
+    rows = list(csv.DictReader((ROOT / "docs" / "data" / "mutation_units.csv").open(encoding="utf-8")))
+    page = (ROOT / "docs" / "test_quality.md").read_text(encoding="utf-8")
+
+    def word(v: str) -> str:
+        return "caught" if v == "True" else "**not caught**"
+
+    for r in rows:
+        line = (f"| {r['id']} | `{r['module'].split('/')[-1]}` | {r['bug']} | {word(r['caught_before'])} | "
+                f"{word(r['caught_after'])} |")
+        assert line in page, line
+    before = sum(r["caught_before"] == "True" for r in rows)
+    after = sum(r["caught_after"] == "True" for r in rows)
+    assert f"**before {before}/{len(rows)}, after {after}/{len(rows)}**" in page
