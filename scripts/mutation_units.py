@@ -1,10 +1,11 @@
-"""Planted bugs in the statistics, the start, the thermal network and the root finder, one at a time.
+"""Planted bugs in the statistics, the start, the thermal network, the root finder and the study analyses.
 
 The companion of ``scripts/mutation_score.py`` for code that does not change a dynamics run (the
-stable-stage errors, the balanced start's search, the thermal conductances, the quasi-static
-start's root finder): each bug of ``MUTATIONS`` is applied in a scratch clone (never in the working
-tree), the test modules that cover its module are run without the tests added to catch such bugs
-(``NEW_TESTS``, "before") and with them ("after"), and one CSV row per bug is written.
+stable-stage errors, the balanced start's search, the thermal network and its coupling, the
+quasi-static start's root finder, the range analysis and the uncertainty summaries): each bug of
+``MUTATIONS`` is applied in a scratch clone (never in the working tree), the test modules that cover
+its module are run without the tests added to catch such bugs (``NEW_TESTS``, "before") and with
+them ("after"), and one CSV row per bug is written.
 
 Usage (a developer script, a few minutes)::
 
@@ -25,13 +26,17 @@ from pathlib import Path
 from mutation_score import ROOT, _apply, _sh
 
 SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/thermal.py", "models/root_finding.py"
+OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
 TESTS = {SS: "tests/test_stable_stage.py", ST: "tests/test_steady_start.py", TH: "tests/test_thermal.py",
-         RF: "tests/test_root_finding.py"}
+         RF: "tests/test_root_finding.py", OR: "tests/test_study.py", UQ: "tests/test_uncertainty.py",
+         TC: "tests/test_thermal.py"}
 # the tests written to catch these bugs: deselected for "before" (the root finder's module is new as a whole)
 NEW_TESTS = ("tests/test_stable_stage.py::test_geyer_initial_monotone_sequence_by_hand",
              "tests/test_stable_stage.py::test_batch_means_se_by_hand",
              "tests/test_thermal.py::test_fin_conductance_by_hand_and_its_limits",
              "tests/test_thermal.py::test_hertz_half_width_against_the_peak_pressure",
+             "tests/test_thermal.py::test_slowest_time_constant_of_two_nodes_by_hand",
+             "tests/test_thermal.py::test_film_temperature_weights_the_films_by_their_powers",
              "tests/test_root_finding.py")
 # (id, bug, file, old, new); every ``old`` occurs exactly once in its file
 MUTATIONS = [
@@ -72,6 +77,22 @@ MUTATIONS = [
      "if abs(f_far) < abs(f_now):", "if abs(f_far) <= abs(f_now):"),
     ("U18", "Brent: the tolerance at the previous estimate", RF,
      "half_tol = 0.5 * (xtol + rtol * abs(x_now))", "half_tol = 0.5 * (xtol + rtol * abs(x_old))"),
+    ("U19", "range analysis: the optimal level the largest k_i when minimising", OR,
+     "best = int(np.nanargmin(ka) if minimize else np.nanargmax(ka))",
+     "best = int(np.nanargmax(ka) if minimize else np.nanargmin(ka))"),
+    ("U20", "range analysis: factors ordered by increasing range", OR,
+     "sorted(factors, key=lambda f: -f.R)", "sorted(factors, key=lambda f: f.R)"),
+    ("U21", "level means: failed runs (NaN) averaged in", OR,
+     "sel = np.array([xi == level for xi in x], dtype=bool) & np.isfinite(y)",
+     "sel = np.array([xi == level for xi in x], dtype=bool)"),
+    ("U22", "uncertainty: a scale factor taken as the value itself", UQ,
+     "value = float(v) * float(_field_value(base, t)) if p.kind == \"scale\" else float(v)", "value = float(v)"),
+    ("U23", "optimum probability: a tie gives every tied pair a whole win", UQ,
+     "wins[best] += 1.0 / best.sum()", "wins[best] += 1.0"),
+    ("U24", "film temperature: the pocket and guide powers swapped as weights", TC,
+     "return (w_p * t_pocket + w_g * t_guide) / (w_p + w_g)", "return (w_g * t_pocket + w_p * t_guide) / (w_p + w_g)"),
+    ("U25", "thermal time constant: the fastest mode for the slowest", TC,
+     "return float(1.0 / np.min(lam.real))", "return float(1.0 / np.max(lam.real))"),
 ]
 
 

@@ -32,7 +32,9 @@ from vpocket_crb.models.thermal import (
 from vpocket_crb.models.thermal_coupling import (
     Coupling,
     apply_supply,
+    film_temperature,
     run_thermal_case,
+    slowest_time_constant,
     viscosity_law,
     with_film_temperature,
 )
@@ -75,6 +77,30 @@ def test_two_node_network_against_analytic_solution():
     assert ss.temperatures_C["n1"] == pytest.approx(t2 + Q1 / G12, rel=1e-14)
     assert ss.heat_flow_W["1-2"] == pytest.approx(Q1, rel=1e-13)
     assert abs(ss.balance_residual) < 1e-14
+
+
+def test_slowest_time_constant_of_two_nodes_by_hand():
+    """Two capacities in a chain to a boundary: the eigenvalues of C^-1 K are (tr -+ sqrt(tr^2 - 4 det)) / 2
+    with tr = G12 / C1 + (G12 + G2b) / C2 and det = G12 G2b / (C1 C2); the slowest mode is the smaller."""
+    C1, C2, G12, G2b = 900.0, 300.0, 12.0, 40.0
+    net = Network(("n1", "n2"), np.array([C1, C2]),
+                  (Edge("1-2", "n1", "n2", _const(G12)), Edge("2-b", "n2", "ambient", _const(G2b))),
+                  {"ambient": 25.0, "oil_inlet": 25.0}, np.array([100.0, 0.0]))
+    tr = G12 / C1 + (G12 + G2b) / C2
+    det = G12 * G2b / (C1 * C2)
+    assert slowest_time_constant(net) == pytest.approx(2.0 / (tr - math.sqrt(tr * tr - 4.0 * det)), rel=1e-12)
+
+
+def test_film_temperature_weights_the_films_by_their_powers():
+    """The pocket films at the mean of rollers and cage, the guide film at the mean of cage and guiding
+    ring, weighted by the pocket and guide powers; the cavity oil when neither dissipates."""
+    temps = {"rollers": 70.0, "cage": 60.0, "inner_ring": 80.0, "outer_ring": 50.0, "oil": 45.0}
+    p = BearingParams()
+    assert p.guide.guidance == "inner"
+    assert film_temperature(p, temps, {"pocket": 30.0, "cage_guide": 10.0}) == pytest.approx(
+        (30.0 * 65.0 + 10.0 * 70.0) / 40.0, rel=1e-15)
+    assert film_temperature(p, temps, {"pocket": 0.0, "cage_guide": 10.0}) == pytest.approx(70.0, rel=1e-15)
+    assert film_temperature(p, temps, {"pocket": 0.0, "cage_guide": 0.0}) == 45.0
 
 
 # -- laws -----------------------------------------------------------------------------------------
