@@ -36,5 +36,6 @@ def main(argv: list[str] | None = None) -> int:
     return update_generated_pages({a.page: render_cost_doc(page, before, after),
                                    a.readme: render_bench_values(readme, after)}, a.check, "scripts/cost_doc.py")
 
+
 if __name__ == "__main__":
     sys.exit(main())

@@ -128,7 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="only compare with --out; exit 1 when it differs")
     args = ap.parse_args(argv)
     text = build()
-    args.out.parent.mkdir(parents=True, exist_ok=True)
+    if not args.check:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
     return update_generated_pages({args.out: text}, args.check, "scripts/parameter_table.py")
 
 

@@ -198,7 +198,8 @@ def _study_split(out: Path) -> dict:
         split[f"start_{shape}_s"] += float(start.get("wall_s") or 0.0)
         bursts = 0.0
         for it in start.get("iterations") or []:
-            sim[phases[it["burst_s"]]] += it["burst_s"]
+            phase = phases.get(it["burst_s"], "other")  # a burst length other than the defaults
+            sim[phase] = sim.get(phase, 0.0) + it["burst_s"]
             bursts += it["burst_s"]
         sim["settle"] += float(start.get("simulated_s") or 0.0) - bursts
     split["start_simulated_s"] = sim
@@ -347,8 +348,8 @@ def cost_table(before: dict, after: dict) -> str:
 
 
 def cost_values(after: dict) -> dict[str, str]:
-    """The numbers the prose of docs/model.md §10.4 quotes (``<!-- bench:NAME -->`` markers), from a
-    benchmark.json; "—" where the run did not measure them."""
+    """The numbers the prose of docs/model.md §10.4 and README.md quotes (``<!-- bench:NAME -->``
+    markers), from a benchmark.json; "—" where the run did not measure them."""
     cpu = after.get("cpu_ms_per_step", {})
     case = after.get("default_case", {})
     steps = float(case.get("simulated_s", math.nan)) / float(after.get("step_s", math.nan))
