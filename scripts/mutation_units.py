@@ -1,8 +1,9 @@
-"""Planted bugs in the statistics, the start, the thermal network, the root finder and the study analyses.
+"""Planted bugs in the statistics, the start, the thermal network, the root finder, analyses and checks.
 
 The companion of ``scripts/mutation_score.py`` for code that does not change a dynamics run (the
 stable-stage errors, the balanced start's search, the thermal network and its coupling, the
-quasi-static start's root finder, the range analysis and the uncertainty summaries): each bug of
+quasi-static start's root finder, the range analysis, the uncertainty summaries, eqs. 14-18 from
+the sensors, the input and result checks): each bug of
 ``MUTATIONS`` is applied in a scratch clone (never in the working tree), the test modules that cover
 its module are run without the tests added to catch such bugs (``NEW_TESTS``, "before") and with
 them ("after"), and one CSV row per bug is written.
@@ -27,9 +28,10 @@ from mutation_score import ROOT, _apply, _sh
 
 SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/thermal.py", "models/root_finding.py"
 OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
+SE, CH = "models/sensors.py", "models/checks.py"
 TESTS = {SS: "tests/test_stable_stage.py", ST: "tests/test_steady_start.py", TH: "tests/test_thermal.py",
          RF: "tests/test_root_finding.py", OR: "tests/test_study.py", UQ: "tests/test_uncertainty.py",
-         TC: "tests/test_thermal.py"}
+         TC: "tests/test_thermal.py", SE: "tests/test_sensors.py", CH: "tests/test_safety_inputs.py"}
 # the tests written to catch these bugs: deselected for "before" (the root finder's module is new as a whole)
 NEW_TESTS = ("tests/test_stable_stage.py::test_geyer_initial_monotone_sequence_by_hand",
              "tests/test_stable_stage.py::test_batch_means_se_by_hand",
@@ -37,6 +39,7 @@ NEW_TESTS = ("tests/test_stable_stage.py::test_geyer_initial_monotone_sequence_b
              "tests/test_thermal.py::test_hertz_half_width_against_the_peak_pressure",
              "tests/test_thermal.py::test_slowest_time_constant_of_two_nodes_by_hand",
              "tests/test_thermal.py::test_film_temperature_weights_the_films_by_their_powers",
+             "tests/test_safety_inputs.py::test_the_documented_limits_themselves_are_accepted",
              "tests/test_root_finding.py")
 # (id, bug, file, old, new); every ``old`` occurs exactly once in its file
 MUTATIONS = [
@@ -93,6 +96,21 @@ MUTATIONS = [
      "return (w_p * t_pocket + w_g * t_guide) / (w_p + w_g)", "return (w_g * t_pocket + w_p * t_guide) / (w_p + w_g)"),
     ("U25", "thermal time constant: the fastest mode for the slowest", TC,
      "return float(1.0 / np.min(lam.real))", "return float(1.0 / np.max(lam.real))"),
+    ("U26", "eq. 14 from the sensors with the roller diameter for its radius", SE,
+     "    r = 0.5 * params.geometry.roller_diameter", "    r = params.geometry.roller_diameter"),
+    ("U27", "eq. 17 from the sensors with the land at rest under inner guidance", SE,
+     "w_land = v[:, 0, OMEGA] if params.guide.guidance == \"inner\" else 0.0", "w_land = 0.0"),
+    ("U28", "eq. 15 outer from the sensors with the inner raceway's slip", SE,
+     "np.abs(race_out[:, z:2 * z] * u[:, z:2 * z])", "np.abs(race_out[:, z:2 * z] * u[:, 0:z])"),
+    ("U29", "sampling error: von Neumann's estimator without its factor 2", SE,
+     "/ (2.0 * (n - 1)) / n", "/ (n - 1) / n"),
+    ("U30", "input check: the step study's largest step itself refused", CH,
+     "if step > ACCURATE_STEP and not", "if step >= ACCURATE_STEP and not"),
+    ("U31", "result check: only a positive energy residual flagged", CH,
+     "if abs(res) > MAX_ENERGY_RESIDUAL", "if res > MAX_ENERGY_RESIDUAL"),
+    ("U32", "input check: the largest load itself refused", CH,
+     "if op.radial_load > MAX_LOAD_N", "if op.radial_load >= MAX_LOAD_N"),
+    ("U33", "input check: a recording period equal to the step refused", CH, "if rp < step:", "if rp <= step:"),
 ]
 
 

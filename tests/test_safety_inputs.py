@@ -231,3 +231,23 @@ def test_limits_sit_between_a_probe_that_ran_and_one_that_failed():
     assert outcome["speed fraction 1e9, 6 rollers"] == "error"
     assert checks.ACCURATE_STEP == 4e-6 and outcome["step 4e-6 s, Exudyn, 20 ms epicyclic"] == "ran"
     assert outcome["step 1.1e-5 s, Exudyn, 20 ms epicyclic"] == "error"
+
+
+def test_the_documented_limits_themselves_are_accepted():
+    """docs/input_checks.md gives closed ranges: the largest accurate step, the largest load and speed,
+    the fewest rollers and a recording period equal to the step run; the next float beyond each does not."""
+    checks.check_run_options({"step": checks.ACCURATE_STEP, "t_end": 4e-3})
+    with pytest.raises(ParameterError, match="accuracy limit"):
+        checks.check_run_options({"step": math.nextafter(checks.ACCURATE_STEP, 1.0), "t_end": 4e-3})
+    checks.check_run_options({"step": 2e-6, "record_period": 2e-6, "t_end": 4e-3})
+    with pytest.raises(ParameterError, match="shorter than the step"):
+        checks.check_run_options({"step": 2e-6, "record_period": math.nextafter(2e-6, 0.0), "t_end": 4e-3})
+    base = BearingParams()
+    for edge in ({"operating__radial_load": checks.MAX_LOAD_N}, {"operating__inner_speed_rpm": checks.MAX_SPEED_RPM},
+                 {"geometry__n_rollers": checks.MIN_ROLLERS}):
+        checks.check_run_range(base.replace(**edge))
+    for beyond in ({"operating__radial_load": math.nextafter(checks.MAX_LOAD_N, math.inf)},
+                   {"operating__inner_speed_rpm": math.nextafter(checks.MAX_SPEED_RPM, math.inf)},
+                   {"geometry__n_rollers": checks.MIN_ROLLERS - 1}):
+        with pytest.raises(ParameterError):
+            checks.check_run_range(base.replace(**beyond))
