@@ -3,10 +3,10 @@
 The companion of ``scripts/mutation_score.py`` for code that does not change a dynamics run (the
 stable-stage errors, the balanced start's search, the thermal network and its coupling, the
 quasi-static start's root finder, the range analysis, the uncertainty summaries, eqs. 14-18 from
-the sensors, the input and result checks): each bug of
-``MUTATIONS`` is applied in a scratch clone (never in the working tree), the test modules that cover
-its module are run without the tests added to catch such bugs (``NEW_TESTS``, "before") and with
-them ("after"), and one CSV row per bug is written.
+the sensors, the input and result checks): each bug of ``MUTATIONS`` is applied in a scratch clone
+(never in the working tree), the test modules that cover its module are run without the tests added
+to catch such bugs (``NEW_TESTS``, "before") and with them ("after"), and one CSV row per bug is
+written.
 
 Usage (a developer script, a few minutes)::
 
