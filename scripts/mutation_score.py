@@ -122,6 +122,16 @@ json.dump(out, open(sys.argv[1], "w"))
 '''
 
 
+def make_clone(clone: Path) -> str:
+    """Clone this repository's committed state into the new folder ``clone`` with a virtual environment of
+    its own (the system's packages, this package installed editable from the clone); returns its python."""
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(clone / ".venv")], check=True)
+    py = str(clone / ".venv" / "bin" / "python")
+    subprocess.run([py, "-m", "pip", "install", "-q", "--no-deps", "-e", str(clone)], check=True)
+    return py
+
+
 def _sh(cmd: list[str], cwd: Path, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
 
@@ -167,10 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.only and not set(a.only) <= known:
         print(f"--only: unknown ids {sorted(set(a.only) - known)}", file=sys.stderr)
         return 2
-    subprocess.run(["git", "clone", "-q", str(ROOT), str(a.clone)], check=True)
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(a.clone / ".venv")], check=True)
-    py = str(a.clone / ".venv" / "bin" / "python")
-    subprocess.run([py, "-m", "pip", "install", "-q", "--no-deps", "-e", str(a.clone)], check=True)
+    py = make_clone(a.clone)
     scratch = Path(tempfile.mkdtemp(prefix="mutation_score_", dir=a.clone))
     ignore = [f"--ignore={t}" for t in NEW_TESTS]  # "before" runs the suite without these modules
     base = _probe(a.clone, py, scratch, "base")

@@ -24,7 +24,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from mutation_score import ROOT, _apply, _sh
+from mutation_score import _apply, _sh, make_clone
 
 SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/thermal.py", "models/root_finding.py"
 OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
@@ -127,10 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.clone.exists():
         print(f"--clone {a.clone} exists; give a new directory", file=sys.stderr)
         return 2
-    subprocess.run(["git", "clone", "-q", str(ROOT), str(a.clone)], check=True)
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(a.clone / ".venv")], check=True)
-    py = str(a.clone / ".venv" / "bin" / "python")
-    subprocess.run([py, "-m", "pip", "install", "-q", "--no-deps", "-e", str(a.clone)], check=True)
+    py = make_clone(a.clone)
     pytest = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
     deselect = [f"--deselect={t}" for t in NEW_TESTS]
     rows = []
