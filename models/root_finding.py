@@ -15,11 +15,12 @@ Brent, R. P. (1973). *Algorithms for Minimization Without Derivatives*. Prentice
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 
 # scipy.optimize.brentq's defaults: the smallest relative tolerance it accepts (4 machine epsilons)
 # and its iteration limit
-DEFAULT_RTOL = 4.0 * 2.220446049250313e-16
+DEFAULT_RTOL = 4.0 * sys.float_info.epsilon
 DEFAULT_MAXITER = 100
 
 

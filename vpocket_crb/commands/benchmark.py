@@ -271,15 +271,15 @@ def import_times(runs: int = 3) -> dict:
             "print(t1 - t0, time.perf_counter() - t1)\n")
     res: dict[str, float] = {}
     for extra in ("", *LEFT_OUT_MODULES):
-        best = math.inf, math.inf
+        times = []
         for _ in range(runs):
             r = subprocess.run([sys.executable, "-c", code, ",".join(CASE_MODULES), extra], capture_output=True,
                                text=True, cwd=ROOT, check=True)
-            best = min(best, tuple(float(x) for x in r.stdout.split()))
-        if extra:
-            res[f"{extra}_after_case_s"] = best[1]
+            times.append([float(x) for x in r.stdout.split()])
+        if extra:  # the best of the extra module's own import times
+            res[f"{extra}_after_case_s"] = min(t[1] for t in times)
         else:
-            res["case_modules_s"] = best[0]
+            res["case_modules_s"] = min(t[0] for t in times)
     return res
 
 
