@@ -702,6 +702,23 @@ def make_workspace(par: np.ndarray, n_rollers: int
             ws[o_flag:])
 
 
+def evaluate_forces(t: float, q: np.ndarray, qd: np.ndarray, par: np.ndarray, F: np.ndarray, rec: np.ndarray,
+                    grec: np.ndarray, flag: np.ndarray, do_rec: bool) -> None:
+    """:func:`bearing_forces` called from Python with the argument types of :func:`callback_forces`.
+
+    Inside :func:`callback_forces` the coordinates are read-only arrays (``np.frombuffer`` of bytes), so
+    numba compiles :func:`bearing_forces` for read-only q and qd; a call from Python with writable arrays
+    would compile a second, identical specialisation (about 5 s on a first run). This function passes
+    read-only views instead, so one compiled form serves both. Arguments and results as
+    :func:`bearing_forces` (SI units; F, rec, grec and flag are written in place).
+    """
+    q_view = q.view()
+    qd_view = qd.view()
+    q_view.flags.writeable = False
+    qd_view.flags.writeable = False
+    bearing_forces(t, q_view, qd_view, par, F, rec, grec, flag, do_rec)
+
+
 @numba.njit(cache=True, error_model="numpy")
 def callback_forces(t, q_bytes, qd_bytes, ws, do_rec):
     """:func:`bearing_forces` on the views of a :func:`make_workspace` workspace, with q and qd

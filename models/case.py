@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import shutil
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -99,14 +100,24 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
     """
     if start not in STARTS:
         raise ValueError(f"start must be one of {STARTS}, got {start!r}")
+    t_case0 = time.perf_counter()
     balance = None
     q0 = v0 = None
+    compiling = None
     if state is not None:
         q0, v0 = (np.asarray(x, float).copy() for x in state)
     elif start == "balanced":
         from .steady_start import balanced_start
-        balance = balanced_start(params, progress=progress)
+        if engine == "exudyn":  # the Exudyn kernel compiles on the other core while the start runs
+            from .exudyn_model import start_kernel_compile
+            compiling = start_kernel_compile()
+        try:
+            balance = balanced_start(params, progress=progress)
+        finally:
+            if compiling is not None:
+                compiling.wait()
         q0, v0 = balance.q0, balance.v0
+    t_start_done = time.perf_counter()
     model = make_model(params, engine, step, record_period, speed_fraction, q0, v0)
     bearing_sensors = None
     if engine == "exudyn" and (sensors or sensor_dir is not None):
@@ -133,6 +144,7 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
     except RuntimeError as err:
         err.model = model  # type: ignore[attr-defined]
         raise
+    t_run_done = time.perf_counter()
     arr = model.recording.arrays()
     window = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1], tol=tol, min_window=min_window)
     summary = summarise(arr, params, model.derived, window, model.steps_done, step, wall)
@@ -147,6 +159,12 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
         summary["power_loss_from_sensors_W"] = power_loss_from_sensors(data, params, win)
         summary["power_loss_from_sensors_sampling_se_W"] = sampling_standard_error(data, params, win)
     summary["failed"] = result_failure(summary)  # None: every self-check passed
+    t_done = time.perf_counter()
+    # the whole case and its parts: the start (with any compilation), building the model (compiling
+    # or loading its kernel), the run, and the summary
+    summary["wall_s"] = t_done - t_case0
+    summary["wall_parts_s"] = {"start": t_start_done - t_case0, "build": t_run_done - t_start_done - wall,
+                               "run": wall, "summary": t_done - t_run_done}
     summary["start"] = {"kind": start if state is None else "restart",
                         "speed_fraction": speed_fraction if start == "epicyclic" and state is None else None}
     if balance is not None:

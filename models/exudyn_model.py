@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 import struct
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import Any
@@ -33,8 +35,48 @@ from .derived import Derived, derive
 from .initial_state import quasi_static_state
 from .kernel_checks import check_force_buffers
 from .parameters import BearingParams
-from .progress import simulation_bar
+from .progress import STOPPED_EARLY, finish_bar, simulation_bar
 from .recording import Recording
+
+
+# the compiled forms a case of this engine calls: the force callback and, for recording, the kernel itself
+_CASE_KERNELS = (bf.callback_forces, bf.bearing_forces)
+
+
+def kernels_cached() -> bool:
+    """True when numba's on-disk cache holds a current compiled form of every kernel a case calls.
+
+    Reads numba's cache index (a private interface of numba's ``FunctionCache``); where that
+    interface is missing, answers True, so that nothing extra is started.
+    """
+    try:
+        return all(bool(k._cache._cache_file._load_index()) for k in _CASE_KERNELS)
+    except (AttributeError, OSError):  # another numba: nothing extra
+        return True
+
+
+def compile_kernels() -> None:
+    """Compile this engine's kernels into numba's on-disk cache (or load them from it): builds the
+    default bearing, whose construction calls both compiled forms once."""
+    ExudynBearing(BearingParams(), sensors=False)
+
+
+def start_kernel_compile() -> subprocess.Popen | None:
+    """On a first run (an empty numba cache), compile this engine's kernels in a second process.
+
+    A balanced start compiles and runs the ODE twin's kernel first; meanwhile a second process,
+    on the second core, compiles the Exudyn kernel into numba's on-disk cache, from which the case
+    then loads it (numba writes its cache files atomically). On a warm cache nothing is started.
+
+    Returns
+    -------
+    subprocess.Popen or None
+        The compiling process (wait for it before building a model), or None.
+    """
+    if kernels_cached():
+        return None
+    return subprocess.Popen([sys.executable, "-c", f"import {__name__} as m; m.compile_kernels()"],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
 class DivergenceError(RuntimeError):
@@ -135,7 +177,7 @@ class ExudynBearing:
     def _build(self, sensors: bool) -> None:
         mbs = self._add_bodies()
         self.acc_node, mass = self._add_accumulators(mbs)
-        kernel = bf.bearing_forces
+        kernel = bf.evaluate_forces
         callback_kernel = bf.callback_forces
         ws, par, F, rec, grec, flag = self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag
         nb = 3 * self.n_nodes
@@ -206,7 +248,7 @@ class ExudynBearing:
         flag = np.zeros(4)
         q, qd = np.asarray(q, float), np.asarray(qd, float)
         check_force_buffers(q, qd, self.par, F, rec, grec, flag)
-        bf.bearing_forces(t, q, qd, self.par, F, rec, grec, flag, True)
+        bf.evaluate_forces(t, q, qd, self.par, F, rec, grec, flag, True)
         return F, rec, grec
 
     def _record(self, t: float, q: np.ndarray, qd: np.ndarray) -> None:
@@ -215,7 +257,7 @@ class ExudynBearing:
         grec = np.zeros_like(self.grec_buf)
         flag = np.zeros(4)
         check_force_buffers(q, qd, self.par, F, rec, grec, flag)
-        bf.bearing_forces(t, q, qd, self.par, F, rec, grec, flag, True)
+        bf.evaluate_forces(t, q, qd, self.par, F, rec, grec, flag, True)
         nb = 3 * self.n_nodes
         r = self.recording
         r.t.append(t)
@@ -304,6 +346,7 @@ class ExudynBearing:
                 self._record(t, q, qd)
             bar.update(t * 1e3 - bar.n)
             if stop is not None and stop(self):
+                finish_bar(bar, STOPPED_EARLY)
                 break
         wall = time.perf_counter() - t_wall0
         bar.close()

@@ -278,7 +278,7 @@ class JointVariantBearing:
         mass = exu.MatrixContainer()
         mass.SetWithSparseMatrix(np.array([[nb + k, nb + k, 1.0] for k in range(bf.N_ACC)]),
                                  numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
-        kernel = bf.bearing_forces
+        kernel = bf.evaluate_forces
         par, F, rec, grec, flag = self.par, self.F, self.rec_buf, self.grec_buf, self.flag
         pidx = self.planar_index
         F_obj = np.zeros(n_q)
@@ -369,7 +369,7 @@ class JointVariantBearing:
         grec = np.zeros_like(self.grec_buf)
         flag = np.zeros(4)
         check_force_buffers(q, qd, self.par, F, rec, grec, flag)
-        bf.bearing_forces(t, q, qd, self.par, F, rec, grec, flag, True)
+        bf.evaluate_forces(t, q, qd, self.par, F, rec, grec, flag, True)
         nb = self.n_body_planar
         r = self.recording
         r.t.append(t)

@@ -62,7 +62,7 @@ from .derived import Derived, derive
 from .initial_state import quasi_static_state
 from .kernel_checks import check_ode_state
 from .parameters import BearingParams
-from .progress import simulation_bar
+from .progress import STOPPED_EARLY, finish_bar, simulation_bar
 from .recording import Recording
 
 invalidate_stale_cache(__file__, [laws.__file__, pocket_geometry.__file__])
@@ -838,6 +838,7 @@ class OdeBearing:
             if stop is not None and self.t >= next_check:
                 next_check = self.t + check_every
                 if stop(self):
+                    finish_bar(bar, STOPPED_EARLY)
                     break
         bar.close()
         return time.perf_counter() - t_wall0

@@ -2,10 +2,13 @@
 out of the way of a user's own ``models`` package.
 
 ``pip install --no-deps --no-build-isolation`` of a copy of the sources into a new virtual environment
-(``--system-site-packages``, so that setuptools and pip come from the running interpreter and nothing is
-downloaded), then, from a folder that holds the user's own ``models/`` package: ``vpocket_crb.models``
-is ours, ``import models`` gives the user's, and no top-level ``models``, ``contact_callbacks`` or
-``benchmarks`` is installed.
+that sees the running environment's packages through a ``.pth`` file (so that pip, the build backend the
+``test`` extra declares -- ``setuptools>=77``, the first to read the SPDX licence expression -- and the
+dependencies come from the environment the tests run in, whatever setuptools the base interpreter or a
+brand-new ``python -m venv`` ships, and nothing is downloaded), then, from a folder that holds the user's
+own ``models/`` package: ``vpocket_crb.models`` is ours, ``import models`` gives the user's, and no
+top-level ``models``, ``contact_callbacks`` or ``benchmarks`` is installed. When the build fails, the test
+fails with pip's own message.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import os
 import shutil
 import subprocess
 import sys
+import sysconfig
 import textwrap
 import tomllib
 from pathlib import Path
@@ -56,13 +60,19 @@ def venv(tmp_path_factory):
         else:
             shutil.copy2(p, src / name)
     env_dir = tmp / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", str(env_dir)],
-                   check=True, timeout=120)
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(env_dir)], check=True, timeout=120)
     py = env_dir / "bin" / "python"
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}
-    subprocess.run([str(py), "-m", "pip", "install", "--quiet", "--no-deps", "--no-build-isolation",
-                    "--disable-pip-version-check", str(src)], check=True, timeout=300, env=env,
-                   capture_output=True)
+    # the new environment's own site-packages first, then the running environment's (a plain path entry:
+    # the running environment's own .pth files, among them an editable install's finder, are not run)
+    new_site = subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                              check=True, capture_output=True, text=True, timeout=60, env=env).stdout.strip()
+    running = dict.fromkeys(sysconfig.get_paths()[key] for key in ("purelib", "platlib"))
+    Path(new_site, "running_environment.pth").write_text("".join(f"{p}\n" for p in running))
+    r = subprocess.run([str(py), "-m", "pip", "install", "--no-deps", "--no-build-isolation",
+                        "--disable-pip-version-check", "--no-input", str(src)], timeout=300, env=env,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, f"pip install failed:\n{r.stdout}\n{r.stderr}"
     return tmp, py, env
 
 

@@ -5,6 +5,7 @@ and saves PNG frames.  Headless: when no display is set, the test runs the scrip
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -20,6 +21,9 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 def _render(out: Path, *extra: str) -> subprocess.CompletedProcess:
     cmd = [sys.executable, str(SCRIPT), "--out", str(out), *extra]
     if not os.environ.get("DISPLAY"):
+        assert shutil.which("xvfb-run") and shutil.which("xauth"), (
+            "no display and no virtual X server: the renderer's test needs Debian's xvfb, xauth and "
+            "libgl1-mesa-dri (apt-get install -y xvfb xauth libgl1-mesa-dri; README.md, 'Set-up')")
         cmd = ["xvfb-run", "-a", *cmd]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=ROOT)
 

@@ -194,7 +194,9 @@ def _study_split(out: Path) -> dict:
         start = summary.get("start") or {}
         shape = "arc" if (doc.get("row") or {}).get("pocket") == "arc" else "v"
         split[f"cases_{shape}"] += 1
-        split[f"window_{shape}_s"] += float((doc.get("row") or {}).get("wall_s") or 0.0)
+        # the stable-stage run alone (a case's wall_s covers the whole case, its start included)
+        run_wall = (summary.get("wall_parts_s") or {}).get("run", (doc.get("row") or {}).get("wall_s"))
+        split[f"window_{shape}_s"] += float(run_wall or 0.0)
         split[f"start_{shape}_s"] += float(start.get("wall_s") or 0.0)
         bursts = 0.0
         for it in start.get("iterations") or []:
@@ -228,7 +230,9 @@ def end_to_end(out: Path) -> dict:
            "balanced_start_accepted": s["start"].get("accepted"),
            "balanced_start_bursts": len(s["start"].get("iterations") or []),
            "balanced_cage_speed_rad_s": s["start"].get("balanced_cage_speed_rad_s"),
-           "final_run_wall_s": s["wall_s"], "final_run_ms_per_step": s["ms_per_step"]}
+           "case_wall_s": s["wall_s"], "case_wall_parts_s": s.get("wall_parts_s"),
+           "final_run_wall_s": (s.get("wall_parts_s") or {}).get("run", s["wall_s"]),
+           "final_run_ms_per_step": s["ms_per_step"]}
     # what is neither the balanced start nor the Exudyn run: imports, model set-up, figures, files
     res["rest_wall_s"] = wall - (res["balanced_start_wall_s"] or 0.0) - res["final_run_wall_s"]
     if REFERENCE.is_file():
