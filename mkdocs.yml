@@ -25,6 +25,7 @@ nav:
   - Input checks: input_checks.md
   - Exudyn notes: exudyn_notes.md
   - Test quality: test_quality.md
+  - Architecture: architecture.md
   - Tutorial:
       - The steps: tutorial.md
       - "Notebook 1: one roller": notebooks/step1_one_roller.py

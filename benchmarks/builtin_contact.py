@@ -1,15 +1,15 @@
 """Benchmark baseline: the engine's speed when no Python runs per step.
 
-The same bodies, solver and step as :class:`models.exudyn_model.ExudynBearing`, but every raceway
+The same bodies, solver and step as :class:`models.engines.exudyn_model.ExudynBearing`, but every raceway
 contact is Exudyn's built-in ``ObjectContactSphereSphere`` (a sphere contact evaluated in the plane,
 so a circle against a circle) and nothing in Python is called while ``SolveDynamic`` runs.
 
 Bodies
     Inner ring, the Z rollers and the cage are ``NodeRigidBody2D`` + ``ObjectRigidBody2D`` with the
-    masses and inertias of :func:`models.derived.derive`; the outer ring is ground (a ``NodePointGround``
+    masses and inertias of :func:`models.params.derived.derive`; the outer ring is ground (a ``NodePointGround``
     carrying the contact marker, or an ``ObjectGround`` with ``node_markers=False``).
     Node order and initial state are those of the model: ring, rollers, cage, each ``[x, y, theta]``,
-    from :func:`models.initial_state.quasi_static_state`. **The cage body is present but has no contacts**
+    from :func:`models.start.initial_state.quasi_static_state`. **The cage body is present but has no contacts**
     (no pockets, no guide land): it turns freely at its initial speed and carries no gravity load, so
     it stays where it starts. The rollers are therefore not held apart (they have no roller-roller
     contact either); over the tens of milliseconds benchmarked they drift only slightly.
@@ -84,9 +84,9 @@ from typing import Any
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-from vpocket_crb.models.derived import Derived, derive
-from vpocket_crb.models.initial_state import quasi_static_state
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import Derived, derive
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.start.initial_state import quasi_static_state
 
 HERTZ_LINE_EXPONENT = 10.0 / 9.0
 SEATED_TOLERANCE_M = 50e-6  # rollers must stay within +-50 um of their seated radial position
@@ -444,10 +444,10 @@ def check_builtin(params: BearingParams | None = None, step: float = 2e-6, t_end
 
 
 def time_model(step: float = 2e-6, n_steps: int = 5000, repeats: int = 3) -> dict[str, Any]:
-    """Time the project's model (:class:`models.exudyn_model.ExudynBearing`, default parameters, no
+    """Time the project's model (:class:`models.engines.exudyn_model.ExudynBearing`, default parameters, no
     sensors, records every 1e-4 s) over the same span; ``ms_per_step`` = 1e3 wall / steps_done, best of
     ``repeats``. Its wall time is that of its ``run`` (SolveDynamic plus its per-step Python checks)."""
-    from vpocket_crb.models.exudyn_model import ExudynBearing
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 
     ms = []
     for _ in range(repeats):
@@ -461,13 +461,13 @@ def main() -> None:  # pragma: no cover - a measuring script, not part of the te
     """Time the baseline and the project's model in one process (alternating rounds); print JSON."""
     import argparse
 
-    ap = argparse.ArgumentParser(description="Time the built-in-contact baseline against models.exudyn_model.")
+    ap = argparse.ArgumentParser(description="Time the built-in-contact baseline against models.engines.exudyn_model.")
     ap.add_argument("--step", type=float, default=2e-6)
     ap.add_argument("--n-steps", type=int, default=5000)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--rounds", type=int, default=2, help="alternating builtin/model rounds")
     ap.add_argument("--check-t-end", type=float, default=0.02, help="length of the checked run (0: none)")
-    ap.add_argument("--no-model", action="store_true", help="skip timing models.exudyn_model")
+    ap.add_argument("--no-model", action="store_true", help="skip timing models.engines.exudyn_model")
     a = ap.parse_args()
     res: dict[str, Any] = {"rounds": []}
     for _ in range(a.rounds):

@@ -1,7 +1,7 @@
 """Benchmark floors of the Exudyn model: what a step costs before any contact is evaluated.
 
-Two variants of :class:`vpocket_crb.models.exudyn_model.ExudynBearing` with the same bodies, initial
-state, solver settings and chunked :meth:`~vpocket_crb.models.exudyn_model.ExudynBearing.run` (the
+Two variants of :class:`vpocket_crb.models.engines.exudyn_model.ExudynBearing` with the same bodies, initial
+state, solver settings and chunked :meth:`~vpocket_crb.models.engines.exudyn_model.ExudynBearing.run` (the
 run loop is inherited, so nothing but the force evaluation differs):
 
 ``bodies_only``
@@ -14,7 +14,7 @@ run loop is inherited, so nothing but the force evaluation differs):
 
 ``crossing``
     the same with the model's own crossing of the arrays and nothing else: the callback packs q and
-    q_t into bytes and returns the unpacked force vector, as models/exudyn_model.py does around its
+    q_t into bytes and returns the unpacked force vector, as models/engines/exudyn_model.py does around its
     compiled kernel, but calls no kernel (the force vector stays zero).
 
 The full model's cost per step divided by ``empty_callback``'s is the price of the physics plus
@@ -30,8 +30,8 @@ import struct
 import exudyn.itemInterface as eii
 import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.params.parameters import BearingParams
 
 VARIANTS = ("bodies_only", "empty_callback", "crossing")
 

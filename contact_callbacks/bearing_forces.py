@@ -22,10 +22,166 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from . import laws, pocket_geometry
+from . import kernel_layout, laws, pocket_geometry
 from .jit_cache import invalidate_stale_cache
+from .kernel_layout import (  # noqa: F401 - the layout is read through this module too
+    ACC_CHURN,
+    ACC_DRIVE,
+    ACC_EQ14,
+    ACC_EQ15_IN,
+    ACC_EQ15_OUT,
+    ACC_EQ17,
+    ACC_GUIDE,
+    ACC_NAMES,
+    ACC_POCKET,
+    ACC_RACE_IN,
+    ACC_RACE_OUT,
+    CONTACT_NAMES,
+    FLAG_BODY,
+    FLAG_CODE,
+    FLAG_CONTACT,
+    FLAG_GUIDE_LAND,
+    FLAG_INNER_RACEWAY,
+    FLAG_NOT_FINITE,
+    FLAG_OUTER_RACEWAY,
+    FLAG_OVER_LIMIT,
+    FLAG_POCKET_WALL,
+    FLAG_STATE,
+    FLAG_TIME,
+    G_DRIVE_TORQUE,
+    G_ELASTIC,
+    G_GUIDE_EPS,
+    G_GUIDE_FC,
+    G_GUIDE_FR,
+    G_GUIDE_FRICTION,
+    G_GUIDE_FT,
+    G_GUIDE_TORQUE,
+    G_GUIDE_U,
+    G_P_GUIDE,
+    G_P_RACE_IN,
+    G_P_RACE_OUT,
+    GREC_NAMES,
+    MAX_ROLLERS,
+    N_ACC,
+    N_FLAG,
+    N_GREC,
+    N_PAR,
+    N_Q,
+    N_REC,
+    N_WALLS,
+    P_ALPHA,
+    P_BETA,
+    P_C_D,
+    P_C_GUIDE,
+    P_C_POCKET,
+    P_C_RACE,
+    P_DELTA_CG,
+    P_DELTA_CL,
+    P_ETA,
+    P_G,
+    P_GUIDE_CLEARANCE,
+    P_INNER_GUIDED,
+    P_K_COUETTE,
+    P_K_GUIDE,
+    P_K_POCKET,
+    P_K_RACE,
+    P_L,
+    P_L_LAND,
+    P_LIM_IN,
+    P_LIM_OUT,
+    P_M_CAGE,
+    P_M_RING,
+    P_M_ROLLER,
+    P_MU_GUIDE,
+    P_MU_N,
+    P_N_LANDS,
+    P_NAMES,
+    P_PEN_LIMIT,
+    P_R,
+    P_R_IN,
+    P_R_LAND,
+    P_R_OUT,
+    P_RHO_MIX,
+    P_RM,
+    P_SHEAR_FRACTION,
+    P_SIGMA,
+    P_TA,
+    P_TB,
+    P_TC,
+    P_TD,
+    P_V_REG,
+    P_V_SHAPE,
+    P_W,
+    P_Z,
+    Q_ALPHA,
+    Q_BETA,
+    Q_CD,
+    Q_CG,
+    Q_CLAND,
+    Q_CP,
+    Q_CR,
+    Q_DCG,
+    Q_DCL,
+    Q_DSCALE,
+    Q_ETA,
+    Q_G,
+    Q_IC,
+    Q_II,
+    Q_INNER,
+    Q_IR,
+    Q_KCOU,
+    Q_KG,
+    Q_KP,
+    Q_KR,
+    Q_L,
+    Q_LIMI,
+    Q_LIMO,
+    Q_LLAND,
+    Q_MC,
+    Q_MI,
+    Q_MR,
+    Q_MUG,
+    Q_MUN,
+    Q_NLAND,
+    Q_PEN,
+    Q_R,
+    Q_RHO,
+    Q_RIN,
+    Q_RLAND,
+    Q_RM,
+    Q_ROUT,
+    Q_SHEAR,
+    Q_SIG,
+    Q_TA,
+    Q_TB,
+    Q_TC,
+    Q_TD,
+    Q_TSCALE,
+    Q_VREG,
+    Q_VSHAPE,
+    Q_W,
+    Q_Z,
+    R_DELTA_IN,
+    R_DELTA_OUT,
+    R_F_DRAG,
+    R_FN_IN,
+    R_FN_OUT,
+    R_FN_WALL,
+    R_FT_IN,
+    R_FT_OUT,
+    R_FT_WALL,
+    R_GAP_MIN,
+    R_P_DRAG,
+    R_P_POCKET,
+    R_U_IN,
+    R_U_OUT,
+    R_U_WALL,
+    REC_NAMES,
+    WALLS,
+    P,
+)
 
-invalidate_stale_cache(__file__, [laws.__file__, pocket_geometry.__file__])
+invalidate_stale_cache(__file__, [laws.__file__, pocket_geometry.__file__, kernel_layout.__file__])
 
 # the laws are ``register_jitable``: plain numpy functions from Python, compiled inline here
 _hertz = laws.hertz_lee_wang
@@ -42,37 +198,6 @@ _drag = laws.churning_drag
 _flat_gap = pocket_geometry.flat_wall_gap
 _arc_film = pocket_geometry.arc_wall_film
 
-# accumulator coordinates (energies, J): drive work, the dissipation per component, and the
-# time integrals of the paper's formulas eqs. 14, 15 (inner, outer) and 17 (eq. 16 is the
-# churning dissipation itself), so that their window means are exact too
-ACC_DRIVE, ACC_POCKET, ACC_RACE_IN, ACC_RACE_OUT, ACC_CHURN, ACC_GUIDE = range(6)
-ACC_EQ14, ACC_EQ15_IN, ACC_EQ15_OUT, ACC_EQ17 = range(6, 10)
-N_ACC = 10
-ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide",
-             "eq14_pocket", "eq15_raceway_inner", "eq15_raceway_outer", "eq17_cage_guide")
-
-# per-roller record columns
-(R_FN_IN, R_FT_IN, R_U_IN, R_FN_OUT, R_FT_OUT, R_U_OUT) = range(6)
-R_FN_WALL = 6  # 4 columns a, b, c, d (arc pocket: a = leading arc, c = trailing arc)
-R_FT_WALL = 10  # 4 columns
-R_U_WALL = 14  # 4 columns
-R_F_DRAG, R_P_DRAG, R_P_POCKET, R_DELTA_IN, R_DELTA_OUT, R_GAP_MIN = range(18, 24)
-N_REC = 24
-REC_NAMES = (["Fn_in", "Ft_in", "u_in", "Fn_out", "Ft_out", "u_out"]
-             + [f"Fn_{w}" for w in "abcd"] + [f"Ft_{w}" for w in "abcd"] + [f"u_{w}" for w in "abcd"]
-             + ["F_drag", "P_drag", "P_pocket", "delta_in", "delta_out", "gap_min"])
-# global record entries
-(G_DRIVE_TORQUE, G_ELASTIC, G_GUIDE_FR, G_GUIDE_FT, G_GUIDE_FC, G_GUIDE_FRICTION, G_GUIDE_TORQUE,
- G_GUIDE_U, G_GUIDE_EPS, G_P_GUIDE, G_P_RACE_IN, G_P_RACE_OUT) = range(12)
-N_GREC = 12
-GREC_NAMES = ("drive_torque", "elastic_energy", "guide_F_radial", "guide_F_tangential", "guide_F_contact",
-              "guide_F_friction", "guide_shear_torque", "guide_u_slide", "guide_eps", "P_guide",
-              "P_race_in", "P_race_out")
-# divergence flags: [code, body, contact, time]; code 1 = raceway/pocket/guide over limit
-FLAG_CONTACT_NAMES = ("inner raceway", "outer raceway", "pocket wall", "cage guide land")
-FLAG_CODE, FLAG_BODY, FLAG_CONTACT, FLAG_TIME = range(4)
-N_FLAG = 4
-FLAG_INNER_RACEWAY, FLAG_OUTER_RACEWAY, FLAG_POCKET_WALL, FLAG_GUIDE_LAND = range(4)  # FLAG_CONTACT codes
 # cage guide land pair (_guide_pair's output): forces and moments on journal and bush, film
 # radial/tangential force, asperity contact force, friction, shear torque, sliding speed,
 # eccentricity ratio, asperity interference, its rate, its elastic force
@@ -80,61 +205,6 @@ FLAG_INNER_RACEWAY, FLAG_OUTER_RACEWAY, FLAG_POCKET_WALL, FLAG_GUIDE_LAND = rang
  GO_DELTA, GO_DELTA_DOT, GO_FEL) = range(16)
 N_GO = 16
 
-# parameter vector
-_P_NAMES = (
-    "Z", "r", "l", "rm", "R_in", "R_out", "K_race", "C_race", "K_pocket", "C_pocket",
-    "K_guide", "C_guide", "tA", "tB", "tC", "tD", "v_reg", "eta", "sigma", "delta_cl", "mu_n",
-    "k_couette", "v_shape", "alpha", "beta", "lim_out", "lim_in", "R_land", "c_guide",
-    "L_land", "n_lands", "delta_cg", "mu_guide", "inner_guided", "rho_mix", "C_D", "g",
-    "W", "m_ring", "m_roller", "m_cage", "pen_limit", "shear_fraction",
-)
-P = {name: i for i, name in enumerate(_P_NAMES)}
-N_PAR = len(_P_NAMES)
-# one module constant per entry of _P_NAMES (numba freezes module-level ints as compile-time
-# constants, so the names cost nothing); tests/test_kernel_layout.py checks both agree
-P_Z = 0
-P_R = 1
-P_L = 2
-P_RM = 3
-P_R_IN = 4
-P_R_OUT = 5
-P_K_RACE = 6
-P_C_RACE = 7
-P_K_POCKET = 8
-P_C_POCKET = 9
-P_K_GUIDE = 10
-P_C_GUIDE = 11
-P_TA = 12
-P_TB = 13
-P_TC = 14
-P_TD = 15
-P_V_REG = 16
-P_ETA = 17
-P_SIGMA = 18
-P_DELTA_CL = 19
-P_MU_N = 20
-P_K_COUETTE = 21
-P_V_SHAPE = 22
-P_ALPHA = 23
-P_BETA = 24
-P_LIM_OUT = 25
-P_LIM_IN = 26
-P_R_LAND = 27
-P_GUIDE_CLEARANCE = 28
-P_L_LAND = 29
-P_N_LANDS = 30
-P_DELTA_CG = 31
-P_MU_GUIDE = 32
-P_INNER_GUIDED = 33
-P_RHO_MIX = 34
-P_C_D = 35
-P_G = 36
-P_W = 37
-P_M_RING = 38
-P_M_ROLLER = 39
-P_M_CAGE = 40
-P_PEN_LIMIT = 41
-P_SHEAR_FRACTION = 42
 
 
 @numba.njit(cache=True, inline="always")
@@ -146,9 +216,9 @@ def _cross(ax, ay, bx, by):
 # roller loop stores each roller's pocket kinematics; a second loop over the rollers evaluates the
 # open-wall film and forces of the four walls (constant row offsets, so LLVM vectorises it); a third
 # adds them up in the order of a single loop, recomputing a wall in asperity contact in full.  Same
-# arithmetic, same order of the sums: the same forces to the last bit.  models/ode_model.py does the
+# arithmetic, same order of the sums: the same forces to the last bit.  models/engines/ode_model.py does the
 # same in its own frames.
-WS_STRIDE = 64  # slots per row: the largest roller count the kernel takes
+WS_STRIDE = MAX_ROLLERS  # slots per row: the largest roller count the kernel takes
 (WS_ST, WS_SR, WS_ERX, WS_ERY, WS_X, WS_Y, WS_VX, WS_VY, WS_W, WS_FX, WS_FY, WS_M, WS_V_EL_IN, WS_V_EL_OUT,
  WS_D_IN, WS_D_OUT) = range(16)  # per-roller rows
 WS_WALL0 = 16  # first row of wall a; wall w's rows start at WS_WALL0 + WS_NOUT * w
@@ -521,14 +591,14 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
         if do_rec:
             v_el += W[_K_V_IN + j]
         if W[_K_D_IN + j] > pen and flag[FLAG_CODE] == 0.0:
-            flag[FLAG_CODE] = 1.0
+            flag[FLAG_CODE] = FLAG_OVER_LIMIT
             flag[FLAG_BODY] = j
             flag[FLAG_CONTACT] = FLAG_INNER_RACEWAY
             flag[FLAG_TIME] = t
         if do_rec:
             v_el += W[_K_V_OUT + j]
         if W[_K_D_OUT + j] > pen and flag[FLAG_CODE] == 0.0:
-            flag[FLAG_CODE] = 1.0
+            flag[FLAG_CODE] = FLAG_OVER_LIMIT
             flag[FLAG_BODY] = j
             flag[FLAG_CONTACT] = FLAG_OUTER_RACEWAY
             flag[FLAG_TIME] = t
@@ -588,7 +658,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
                 rec[j, R_FT_WALL + slot] = f_t
                 rec[j, R_U_WALL + slot] = u_sl
             if dcl - gap > pen and flag[FLAG_CODE] == 0.0:
-                flag[FLAG_CODE] = 1.0
+                flag[FLAG_CODE] = FLAG_OVER_LIMIT
                 flag[FLAG_BODY] = j
                 flag[FLAG_CONTACT] = FLAG_POCKET_WALL
                 flag[FLAG_TIME] = t
@@ -631,7 +701,7 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
     if do_rec:  # the stored energy is recorded, not integrated
         v_el += _hertz_energy(go[GO_DELTA], par[P_K_GUIDE])
     if go[GO_DELTA] > pen and flag[FLAG_CODE] == 0.0:
-        flag[FLAG_CODE] = 1.0
+        flag[FLAG_CODE] = FLAG_OVER_LIMIT
         flag[FLAG_BODY] = Z
         flag[FLAG_CONTACT] = FLAG_GUIDE_LAND
         flag[FLAG_TIME] = t

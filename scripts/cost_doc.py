@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.safe_io import update_generated_pages
+from vpocket_crb.models.output.safe_io import update_generated_pages
 
 from vpocket_crb.commands.benchmark import render_bench_values, render_cost_doc
 

@@ -9,7 +9,7 @@ Reads ``<study>.csv`` of both folders (speed, load, orthogonal_100N, orthogonal_
 the cases and writes into ``--out``:
 
 * ``engine_agreement.csv``: per case both means, the relative difference and z, the difference in units
-  of the combined standard error (models/engine_agreement.py), of the total power (eqs. 14-18), the
+  of the combined standard error (models/analysis/engine_agreement.py), of the total power (eqs. 14-18), the
   audited dissipation, each component and the cage speed;
 * ``engine_agreement.json``: per quantity the number of cases both engines call converged, the largest
   |z|, the fractions within 2 and within 3, and the largest relative difference;
@@ -32,10 +32,10 @@ STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
 
 
 def main(argv: list[str] | None = None) -> int:
-    from vpocket_crb.models import engine_agreement as ea
-    from vpocket_crb.models.parameters import ParameterError
-    from vpocket_crb.models.safe_io import atomic_write_text, strict_json
-    from vpocket_crb.models.study import read_csv, rows_to_csv
+    from vpocket_crb.models.analysis import engine_agreement as ea
+    from vpocket_crb.models.output.safe_io import atomic_write_text, strict_json
+    from vpocket_crb.models.params.parameters import ParameterError
+    from vpocket_crb.models.studies.study import read_csv, rows_to_csv
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ode", type=Path, required=True, help="study folder run with --engine ode")

@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from vpocket_crb.models.safe_io import atomic_write_text, update_generated_pages
+from vpocket_crb.models.output.safe_io import atomic_write_text, update_generated_pages
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "docs" / "data" / "first_run.json"

@@ -30,10 +30,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 NEW_TESTS = ("tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py")
 KER = "contact_callbacks/bearing_forces.py"
-ODE = "models/ode_model.py"
-RES = "models/results.py"
+ODE = "models/engines/ode_model.py"
+RES = "models/analysis/results.py"
 LAWS = "contact_callbacks/laws.py"
-DER = "models/derived.py"
+DER = "models/params/derived.py"
 # (id, class, description, [(file, old, new), ...]); every ``old`` occurs exactly once when applied in order.
 # Classes: 1 a formula of the paper changed the same way everywhere it is evaluated; 2 a small force
 # changed the same way in both engines; 4 thin spots (damping law, churning drag).
@@ -100,10 +100,10 @@ MUTATIONS = [
 PROBE = '''
 import json, sys
 import numpy as np
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.ode_model import OdeBearing
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import paper_power_series, window_power_means
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.analysis.results import paper_power_series, window_power_means
 out = {}
 p = BearingParams().replace(geometry__n_rollers=8, operating__radial_load=900.0)
 ode = OdeBearing(p, step=2e-6, record_period=1e-5, speed_fraction=0.9); ode.run(5e-4)

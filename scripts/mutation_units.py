@@ -26,9 +26,10 @@ from pathlib import Path
 
 from mutation_score import _apply, _sh, make_clone
 
-SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/thermal.py", "models/root_finding.py"
-OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
-SE, CH = "models/sensors.py", "models/checks.py"
+SS, ST = "models/analysis/stable_stage.py", "models/run/steady_start.py"
+TH, RF = "models/thermal/network.py", "models/start/root_finding.py"
+OR, UQ, TC = "models/studies/orthogonal.py", "models/uncertainty/spec.py", "models/thermal/coupling.py"
+SE, CH = "models/engines/sensors.py", "models/params/checks.py"
 TESTS = {SS: "tests/test_stable_stage.py", ST: "tests/test_steady_start.py", TH: "tests/test_thermal.py",
          RF: "tests/test_root_finding.py", OR: "tests/test_study.py", UQ: "tests/test_uncertainty.py",
          TC: "tests/test_thermal.py", SE: "tests/test_sensors.py", CH: "tests/test_safety_inputs.py"}

@@ -6,7 +6,7 @@ rotation, r radially outwards, origin at the pocket centre on the pitch circle):
 1. the V pocket: walls a, b, c, d from ``v_pocket_outline`` (solid inside the cage
    ring's radial extent, dashed where the model's unbounded plane lies outside the ring),
    their normals from ``v_wall_normals``, the centred roller, the pitch line and the cage
-   ring from ``models.derived``;
+   ring from ``models.params.derived``;
 2. the ordinary arc pocket: the arcs traced by ``arc_wall`` itself (closest points for
    probe directions), clipped at ``derive(p).arc_limit_outer_rad`` / ``arc_limit_inner_rad``;
 3. the gap to every wall against the circumferential roller offset (``flat_wall_gap``,
@@ -33,8 +33,8 @@ from vpocket_crb.contact_callbacks.pocket_geometry import (
     v_pocket_outline,
     v_wall_normals,
 )
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 ROOT = Path(__file__).resolve().parents[1]
 

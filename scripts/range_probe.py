@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Short runs at the edges of the accepted ranges (docs/input_checks.md, models/checks.py).
+"""Short runs at the edges of the accepted ranges (docs/input_checks.md, models/params/checks.py).
 
     python scripts/range_probe.py --out docs/data/range_probe.csv
 
-Each probe runs ``models.case.run_case`` directly (the command-line range checks are bypassed,
+Each probe runs ``models.run.case.run_case`` directly (the command-line range checks are bypassed,
 that is the point) and records whether it finished, the energy residual and the result guard's
 verdict, or the error.  The ODE engine and 4 ms of simulated time keep the whole set to a few
 minutes; the step probes use the default case with the Exudyn engine, as the step study does.
@@ -18,9 +18,9 @@ import sys
 import time
 from pathlib import Path
 
-from vpocket_crb.models.case import run_case
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.output.safe_io import atomic_write_text
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.run.case import run_case
 
 T_END = 4.0e-3
 # (name, parameter overrides, run options)

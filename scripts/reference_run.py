@@ -23,17 +23,17 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
-from vpocket_crb.models.case import DEFAULT_STEP
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import DISSIPATION
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.analysis.results import DISSIPATION
+from vpocket_crb.models.output.safe_io import atomic_write_text
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.run.case import DEFAULT_STEP
 
 STARTS = {"above": 1.0, "below": 0.03}
 
 
 def _run(args: tuple[str, float, float, str, float]) -> dict:
     name, fraction, t_end, engine, step = args
-    from vpocket_crb.models.case import make_model
+    from vpocket_crb.models.run.case import make_model
 
     p = BearingParams()
     model = make_model(p, engine, step, 1.0e-3, fraction)
@@ -44,7 +44,7 @@ def _run(args: tuple[str, float, float, str, float]) -> dict:
 
 
 def _window_stats(r: dict, t0: float, t1: float) -> dict:
-    from vpocket_crb.models.results import window_power_means
+    from vpocket_crb.models.analysis.results import window_power_means
 
     t, acc, th = r["t"], r["acc"], r["theta_c"]
     i0 = int(np.searchsorted(t, t0 - 1e-9))
@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     jobs = [(n, f, a.t_end, a.engine, a.step) for n, f in STARTS.items()]
     with ProcessPoolExecutor(max_workers=2) as ex:
         runs = list(ex.map(_run, jobs))
-    from vpocket_crb.models.derived import derive
+    from vpocket_crb.models.params.derived import derive
     w_epi = derive(BearingParams()).epicyclic_cage_speed_rad_s
     result = {"command": "python scripts/reference_run.py " + " ".join(argv if argv is not None else sys.argv[1:]),
               "engine": a.engine, "step_s": a.step, "t_end_s": a.t_end, "epicyclic_cage_speed_rad_s": w_epi,

@@ -2,7 +2,7 @@
 """Draw frames of a run with Exudyn's own renderer and save them as PNG files.
 
 Runs a short case of the package's model (``ExudynBearing``, the bodies carrying the graphics
-data of ``models.graphics``: rings, rollers with their spin marks, the cage with its V or arc
+data of ``models.engines.graphics``: rings, rollers with their spin marks, the cage with its V or arc
 pockets), then puts the recorded states one by one into Exudyn's visualization state, as
 ``mbs.SolutionViewer()`` does, and saves each view as ``frame_NNN.png`` into ``--out``.
 
@@ -63,9 +63,9 @@ def main(argv: list[str] | None = None) -> int:
         return fail("Exudyn's renderer needs a display; without one run: xvfb-run -a python scripts/render.py ...")
 
     from vpocket_crb.contact_callbacks import bearing_forces as bf
-    from vpocket_crb.models import graphics
-    from vpocket_crb.models.exudyn_model import ExudynBearing
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.engines import graphics
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+    from vpocket_crb.models.params.parameters import BearingParams
 
     p = BearingParams().replace(pocket__shape=a.pocket)
     if a.speed is not None:

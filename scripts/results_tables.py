@@ -19,8 +19,8 @@ import re
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.orthogonal import l16_design, range_analysis
-from vpocket_crb.models.safe_io import update_generated_pages
+from vpocket_crb.models.output.safe_io import update_generated_pages
+from vpocket_crb.models.studies.orthogonal import l16_design, range_analysis
 
 # the paper's Tables 5 (100 N) and 6 (900 N), 24 000 r/min, in run order (alpha slow, beta fast), W
 PAPER_TABLE_5 = (881.74, 821.74, 1003.28, 1073.89, 1193.65, 1050.81, 1001.21, 1171.45,
@@ -195,9 +195,9 @@ def agreement_table(summary: dict) -> str:
 
 
 def agreement_exceptions(rows: list[dict[str, str]]) -> str:
-    """Cases converged in both engines whose means do not agree (models.engine_agreement.agrees), with the
+    """Cases converged in both engines whose means do not agree (models.analysis.engine_agreement.agrees), with the
     quantities and their z."""
-    from vpocket_crb.models.engine_agreement import QUANTITIES, agrees
+    from vpocket_crb.models.analysis.engine_agreement import QUANTITIES, agrees
 
     out = []
     for r in rows:

@@ -16,8 +16,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.parameters import BearingParams, ParameterError
-from vpocket_crb.models.thermal_study import markdown_table, read_rows, record_case, run_study, study_figures
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
+from vpocket_crb.models.thermal.study import markdown_table, read_rows, record_case, run_study, study_figures
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""The sensors of models/sensors.py on the default case: a PlotSensor figure drawn from the sensor
+"""The sensors of models/engines/sensors.py on the default case: a PlotSensor figure drawn from the sensor
 files, eqs. 14-18 from the sensor data against the accumulated values, and the cost of the sensors
 (docs/model.md §9.1).
 
     python scripts/sensor_figure.py [--t-run 0.05] [--figure docs/figures/sensors.png]
                                     [--json docs/data/sensors_check.json]
 
-From the torque-balanced start (models/steady_start.py) the default bearing runs --t-run seconds
+From the torque-balanced start (models/run/steady_start.py) the default bearing runs --t-run seconds
 at the default step with the sensors stored and written to files in a temporary folder; the figure
 (four PlotSensor panels: raceway and pocket-wall normal forces of roller 1, cage and roller speeds,
 the eqs. 14-18 power from the sensors) is drawn from those files. The JSON holds the window means
@@ -35,11 +35,9 @@ import exudyn.itemInterface as eii  # noqa: E402
 import exudyn.plot as eplot  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from vpocket_crb.models.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP  # noqa: E402
-from vpocket_crb.models.exudyn_model import ExudynBearing  # noqa: E402
-from vpocket_crb.models.parameters import BearingParams  # noqa: E402
-from vpocket_crb.models.results import COMPONENTS, window_power_means  # noqa: E402
-from vpocket_crb.models.sensors import (  # noqa: E402
+from vpocket_crb.models.analysis.results import COMPONENTS, window_power_means  # noqa: E402
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing  # noqa: E402
+from vpocket_crb.models.engines.sensors import (  # noqa: E402
     OMEGA,
     add_bearing_sensors,
     power_loss_from_sensors,
@@ -47,7 +45,9 @@ from vpocket_crb.models.sensors import (  # noqa: E402
     read_sensor_files,
     sampling_standard_error,
 )
-from vpocket_crb.models.steady_start import balanced_start  # noqa: E402
+from vpocket_crb.models.params.parameters import BearingParams  # noqa: E402
+from vpocket_crb.models.run.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP  # noqa: E402
+from vpocket_crb.models.run.steady_start import balanced_start  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

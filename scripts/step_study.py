@@ -18,14 +18,14 @@ import io
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.defaults import MAX_STEP
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.output.safe_io import atomic_write_text
+from vpocket_crb.models.params.defaults import MAX_STEP
+from vpocket_crb.models.params.parameters import BearingParams
 
 
 def run(step: float, t_end: float) -> dict[str, float]:
-    from vpocket_crb.models.exudyn_model import ExudynBearing
-    from vpocket_crb.models.results import COMPONENTS, energy_audit
+    from vpocket_crb.models.analysis.results import COMPONENTS, energy_audit
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 
     p = BearingParams()
     m = ExudynBearing(p, step=step, record_period=1e-4, sensors=False)

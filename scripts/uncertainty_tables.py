@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Write the tables of docs/uncertainty.md from models/uncertainty.toml and the analysis CSVs (no simulation).
+"""Write the tables of docs/uncertainty.md from models/uncertainty/spec.toml and the analysis CSVs (no simulation).
 
     python scripts/uncertainty_tables.py [--data docs/data] [--page docs/uncertainty.md] [--check]
 
@@ -17,8 +17,8 @@ import re
 import sys
 from pathlib import Path
 
-from vpocket_crb.models import uncertainty as uq
-from vpocket_crb.models.safe_io import update_generated_pages
+from vpocket_crb.models.output.safe_io import update_generated_pages
+from vpocket_crb.models.uncertainty import spec as uq
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -35,9 +35,9 @@ BODIES = {"inner_ring": 0, "roller_1": 1, "cage": N_ROLLERS + 1}  # node index i
 def golden_numbers(engine: str) -> dict[str, Any]:
     """Run the golden case with ``engine`` and return its key numbers (SI; energies in J)."""
     from vpocket_crb.contact_callbacks import bearing_forces as bf
-    from vpocket_crb.models import defaults
-    from vpocket_crb.models.case import make_model
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.params import defaults
+    from vpocket_crb.models.params.parameters import BearingParams
+    from vpocket_crb.models.run.case import make_model
 
     params = BearingParams().replace(geometry__n_rollers=N_ROLLERS)
     model = make_model(params, engine, defaults.STEP, RECORD_PERIOD, speed_fraction=SPEED_FRACTION)

@@ -8,7 +8,7 @@ For each case (the arc pocket at 24 000 r/min / 100 N, the V pockets 60/70, 70/6
 100 N, and the default V 40/50 case), ODE engine at the default step from the balanced start:
 
 * the criterion run: ``run_case`` until the standard errors of the total dissipated power and
-  the cage speed are below ``--tol`` of their means (models/stable_stage.py);
+  the cage speed are below ``--tol`` of their means (models/analysis/stable_stage.py);
 * a long run of ``--t-long`` simulated seconds from the same start, whose mean is taken after
   its own MSER-5 truncation point, with its standard error.
 
@@ -47,7 +47,7 @@ ENGINE = "ode"
 
 
 def _params(case: str):
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.params.parameters import BearingParams
 
     ov = CASES[case]
     return BearingParams().replace(**ov) if ov else BearingParams()
@@ -58,7 +58,7 @@ def long_run(case: str, t_long: float, cache: Path) -> Path:
     path = cache / f"{case}_{t_long:g}s.npz"
     if path.is_file():
         return path
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     t0 = time.perf_counter()
     summary, arr, _ = run_case(_params(case), engine=ENGINE, t_end=t_long)
@@ -75,7 +75,7 @@ def criterion_run(case: str, tol: float, cache: Path) -> Path:
     path = cache / f"{case}_tol{tol:g}.json"
     if path.is_file():
         return path
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     t0 = time.perf_counter()
     summary, _, _ = run_case(_params(case), engine=ENGINE, tol=tol)
@@ -97,7 +97,7 @@ def _job(args: tuple[str, str, float, Path]) -> Path:
 
 def compare(case: str, crit: dict, npz: Path, reference: dict | None) -> dict[str, object]:
     """One CSV row: the criterion run against the long run (and the 5 s reference)."""
-    from vpocket_crb.models.stable_stage import analyse, window_standard_errors
+    from vpocket_crb.models.analysis.stable_stage import analyse, window_standard_errors
 
     d = np.load(npz)
     t, acc, th = d["t"], d["acc"], d["theta_c"]
@@ -136,7 +136,7 @@ MIN_WINDOWS = (0.025, 0.05, 0.1)  # s; the replay of the stopping rule with othe
 def min_window_replay(case: str, npz: Path, tol: float, check_every: float) -> list[dict[str, object]]:
     """The stopping rule applied to the prefixes of the long run at every ``check_every`` with each
     shortest window of MIN_WINDOWS: where it would stop and how far its mean lies from the long run's."""
-    from vpocket_crb.models.stable_stage import analyse
+    from vpocket_crb.models.analysis.stable_stage import analyse
 
     d = np.load(npz)
     t, acc, th = d["t"], d["acc"], d["theta_c"]
@@ -166,7 +166,7 @@ def study_cost_estimate(data: Path, tol: float, t_max: float = 1.0, start_s: flo
     (``total_power_sd_W``, independent sub-windows), so the window it needs is W (SE / (tol P))^2,
     at least MIN_WINDOW, after a transient of ``start_s``, at most ``t_max``; its Exudyn run costs
     its measured wall time per simulated second."""
-    from vpocket_crb.models.stable_stage import MIN_WINDOW
+    from vpocket_crb.models.analysis.stable_stage import MIN_WINDOW
 
     rows: dict[str, dict[str, str]] = {}
     for name in STUDY_CSVS:
@@ -227,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = [compare(c, json.loads(paths[("crit", c)].read_text()), paths[("long", c)],
                     reference if c.startswith("default") else None) for c in CASES]
     write_csv(a.out, rows)
-    from vpocket_crb.models.case import CHECK_EVERY
+    from vpocket_crb.models.run.case import CHECK_EVERY
 
     replay = [r for c in CASES for r in min_window_replay(c, paths[("long", c)], a.tol, CHECK_EVERY)]
     write_csv(a.out.with_name(a.out.stem + "_min_window.csv"), replay)

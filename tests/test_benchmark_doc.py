@@ -71,7 +71,7 @@ def test_floors_run_the_model_loop():
     """The floor variants build and run with ExudynBearing's chunked loop; the empty callback is
     called four times per RK4 step (RK44), the bodies-only system has no generic object."""
     from vpocket_crb.benchmarks.callback_overhead import make_floor
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.params.parameters import BearingParams
 
     p = BearingParams().replace(geometry__n_rollers=8)
     calls = []

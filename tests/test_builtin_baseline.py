@@ -15,7 +15,7 @@ from vpocket_crb.benchmarks.builtin_contact import (
     hunt_crossley_restitution,
     time_builtin,
 )
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.parameters import BearingParams
 
 ROOT = Path(__file__).resolve().parents[1]
 

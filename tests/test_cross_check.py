@@ -1,4 +1,4 @@
-"""Cross-check: the Exudyn model against the independent hand-written ODE (models.ode_model).
+"""Cross-check: the Exudyn model against the independent hand-written ODE (models.engines.ode_model).
 
 Case: 8 rollers (they fit on the pitch circle: chord 45.9 mm > 10.3 mm pocket), 900 N, rollers
 and cage started at 0.9 of the epicyclic speeds so that rollers hit the pocket walls, V and
@@ -21,10 +21,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from vpocket_crb.models import ode_model
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.ode_model import ACC_NAMES, OdeBearing, OdeDivergenceError
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.contact_callbacks.kernel_layout import ACC_NAMES
+from vpocket_crb.models.engines import ode_model
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing, OdeDivergenceError
+from vpocket_crb.models.params.parameters import BearingParams
 
 ROOT = Path(__file__).resolve().parents[1]
 from vpocket_crb.commands import cross_check  # noqa: E402
@@ -106,9 +107,9 @@ def test_energy_balance_closes(case):
     ke = 0.5 * (m * (v[:, :, 0] ** 2 + v[:, :, 1] ** 2)).sum(1) + 0.5 * (inertia * v[:, :, 2] ** 2).sum(1)
     pe = p.operating.gravity * (m * q[:, :, 1]).sum(1) + p.operating.radial_load * q[:, 0, 1]
     stored = ke + pe + a["grec"][:, ode_model.G_ELASTIC]
-    dissipated = a["acc"][:, ode_model.E_POCKET:ode_model.E_GUIDE + 1].sum(1)
-    balance = a["acc"][:, ode_model.E_DRIVE] - dissipated - (stored - stored[0])
-    assert np.max(np.abs(balance)) < 2e-6 * a["acc"][-1, ode_model.E_DRIVE]  # measured 8.0e-7 (RK4 truncation)
+    dissipated = a["acc"][:, ode_model.ACC_POCKET:ode_model.ACC_GUIDE + 1].sum(1)
+    balance = a["acc"][:, ode_model.ACC_DRIVE] - dissipated - (stored - stored[0])
+    assert np.max(np.abs(balance)) < 2e-6 * a["acc"][-1, ode_model.ACC_DRIVE]  # measured 8.0e-7 (RK4 truncation)
 
 
 def test_arc_pocket_unused_walls_are_zero_in_the_ode(case):
@@ -136,7 +137,7 @@ def test_arc_wall_forces_agree_at_a_state(rho_um, ang_deg, side):
     span (edge film on the arc, gap ~5 um), far arc.  (Pocket 0's offset s is set by moving
     roller 1; its raceway contacts are then far off, but only the pocket walls are compared.)"""
     from vpocket_crb.contact_callbacks import bearing_forces as bf
-    from vpocket_crb.models.kernel_parameters import pack_parameters
+    from vpocket_crb.models.params.kernel_parameters import pack_parameters
 
     p = _params("arc")
     ode = OdeBearing(p, step=STEP, speed_fraction=FRACTION)
@@ -185,7 +186,7 @@ def test_scipy_option_matches_rk4_on_a_short_horizon():
 
 
 def test_ode_model_imports_no_exudyn(tmp_path):
-    code = ("import sys, vpocket_crb.models.ode_model; "
+    code = ("import sys, vpocket_crb.models.engines.ode_model; "
             "assert 'exudyn' not in sys.modules, 'exudyn'; "
             "assert 'vpocket_crb.contact_callbacks.bearing_forces' not in sys.modules, 'kernel'; "
             "assert 'vpocket_crb.contact_callbacks.laws' in sys.modules, 'laws'")
@@ -214,12 +215,3 @@ def test_script_writes_json_and_figure(tmp_path):
     assert report["passed"] is True
     assert "thresholds" in report
     assert (tmp_path / "cross_check.png").stat().st_size > 10_000
-
-
-def test_record_layouts_match_the_kernel():
-    from vpocket_crb.contact_callbacks import bearing_forces as bf
-    from vpocket_crb.models import ode_model
-
-    assert tuple(ode_model.REC_NAMES) == tuple(bf.REC_NAMES)
-    assert tuple(ode_model.GREC_NAMES) == tuple(bf.GREC_NAMES)
-    assert tuple(ode_model.ACC_NAMES) == tuple(bf.ACC_NAMES)

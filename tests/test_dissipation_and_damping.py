@@ -32,10 +32,10 @@ import pytest
 from scipy.integrate import solve_ivp
 from vpocket_crb.contact_callbacks import bearing_forces as bf
 from vpocket_crb.contact_callbacks import laws
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.ode_model import OdeBearing
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 K = 9.775e8  # N/m^(10/9), roller-raceway (docs/model.md §5)
 MASS = 4.316e-3  # kg, roller

@@ -14,11 +14,11 @@ import pytest
 
 MODULES = (
     "vpocket_crb.contact_callbacks.laws",
-    "vpocket_crb.models.defaults",
-    "vpocket_crb.models.derived",
-    "vpocket_crb.models.orthogonal",
-    "vpocket_crb.models.provenance",
-    "vpocket_crb.models.study",
+    "vpocket_crb.models.params.defaults",
+    "vpocket_crb.models.params.derived",
+    "vpocket_crb.models.studies.orthogonal",
+    "vpocket_crb.models.run.provenance",
+    "vpocket_crb.models.studies.study",
 )
 
 

@@ -1,6 +1,6 @@
 """The ODE twin and the Exudyn model give the same stable-stage means within their standard errors.
 
-The studies run on the twin (models.defaults.STUDY_ENGINE); these tests are what entitles them to:
+The studies run on the twin (models.params.defaults.STUDY_ENGINE); these tests are what entitles them to:
 the comparison's arithmetic against hand numbers, two cases run live in both engines from one
 start, and the committed comparison of the whole paper study (docs/data/engine_agreement.csv)
 recomputed from the two committed sets of study tables.
@@ -14,9 +14,9 @@ import math
 from pathlib import Path
 
 import pytest
-from vpocket_crb.models import engine_agreement as ea
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.study import read_csv
+from vpocket_crb.models.analysis import engine_agreement as ea
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.studies.study import read_csv
 
 DATA = Path(__file__).resolve().parents[1] / "docs" / "data"
 STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
@@ -55,11 +55,11 @@ def test_summary_counts_only_cases_both_engines_call_converged():
 ], ids=["v40_50_900N", "arc_12000rpm"])
 def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
     """One balanced start, then each engine to its own converged stable stage: every compared mean
-    agrees within 3 combined standard errors or 1 % (models.engine_agreement.agrees).  The
+    agrees within 3 combined standard errors or 1 % (models.analysis.engine_agreement.agrees).  The
     trajectories part after some 50 ms, so most of each 100 ms window is an independent sample."""
-    from vpocket_crb.models.case import run_case
-    from vpocket_crb.models.steady_start import balanced_start
-    from vpocket_crb.models.study import make_spec, row_from_summary
+    from vpocket_crb.models.run.case import run_case
+    from vpocket_crb.models.run.steady_start import balanced_start
+    from vpocket_crb.models.studies.study import make_spec, row_from_summary
 
     spec = make_spec("live", overrides)
     start = balanced_start(BearingParams().replace(**overrides))

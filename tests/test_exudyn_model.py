@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models.exudyn_model import DivergenceError, ExudynBearing
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import detect_stable_window, energy_audit, summarise
+from vpocket_crb.models.analysis.results import detect_stable_window, energy_audit, summarise
+from vpocket_crb.models.engines.exudyn_model import DivergenceError, ExudynBearing
+from vpocket_crb.models.params.parameters import BearingParams
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -208,8 +208,8 @@ def test_run_case_writes_outputs(tmp_path):
 
 def test_paper_power_integrals_match_the_sampled_formulas():
     """The accumulated eqs. 14-17 equal the trapezoidal time integral of the same formulas
-    evaluated from the per-step records by models.results.paper_power_series (separate code)."""
-    from vpocket_crb.models.results import PAPER_ACC, paper_power_series
+    evaluated from the per-step records by models.analysis.results.paper_power_series (separate code)."""
+    from vpocket_crb.models.analysis.results import PAPER_ACC, paper_power_series
 
     p = BearingParams().replace(geometry__n_rollers=8, operating__radial_load=900.0)
     m = ExudynBearing(p, step=2e-6, record_period=2e-6, sensors=False, speed_fraction=0.9)

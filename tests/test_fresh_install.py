@@ -30,7 +30,7 @@ SOURCES = ("pyproject.toml", "README.md", "LICENSE", "vpocket_crb", "models", "c
 
 PROBE = textwrap.dedent("""
     import importlib.metadata as md, importlib.util, json, sys
-    import vpocket_crb.models.parameters as ours
+    import vpocket_crb.models.params.parameters as ours
     import models
     dist = md.distribution("vpocket-crb")
     out = {
@@ -90,7 +90,7 @@ def test_user_models_package_and_ours_coexist(venv):
     got = _probe(py, user, env)
     site = Path(got["ours"]).resolve()
     assert (tmp / "venv").resolve() in site.parents, site  # the fresh install, not a checkout
-    assert site.parent.name == "models" and site.parent.parent.name == "vpocket_crb"
+    assert [p.name for p in site.parents][:3] == ["params", "models", "vpocket_crb"]
     assert got["user_models"] == "user"  # `import models` is the user's package
     assert got["default_rollers"] == 26
     assert got["editable"] is None or '"editable": true' not in got["editable"]

@@ -1,4 +1,4 @@
-"""models/graphics.py: the cage drawn by the graphics data has the pockets of the contact law, and every
+"""models/engines/graphics.py: the cage drawn by the graphics data has the pockets of the contact law, and every
 body of the model gets its graphics."""
 
 from __future__ import annotations
@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 from vpocket_crb.contact_callbacks.pocket_geometry import flat_wall_gap, v_wall_normals
-from vpocket_crb.models import graphics
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines import graphics
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 R, SIGMA = 5.0e-3, 0.15e-3  # roller radius, pocket clearance (Table 1, docs/model.md §3)
 
@@ -47,7 +47,7 @@ def test_cage_bars_leave_the_pockets_free() -> None:
 
 
 def test_every_body_gets_graphics() -> None:
-    from vpocket_crb.models.exudyn_model import ExudynBearing
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 
     p = BearingParams().replace(geometry__n_rollers=6)
     model = ExudynBearing(p, step=1e-6, record_period=1e-5, sensors=False)

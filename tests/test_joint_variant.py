@@ -1,7 +1,7 @@
 """The planar-joint variant (3-D rigid bodies + Exudyn joints) moves like the planar model.
 
 Case: 4 rollers, default operating point (24 000 r/min, 100 N), 2 ms, h = 1 us, recorded every
-20 us.  References: the planar model :class:`models.exudyn_model.ExudynBearing` (RK44) and the
+20 us.  References: the planar model :class:`models.engines.exudyn_model.ExudynBearing` (RK44) and the
 same planar nodes under the variant's implicit solver (``bodies="planar"``).
 docs/planar_joint_variant.md gives the numbers measured when these tolerances were set.
 """
@@ -13,10 +13,10 @@ import math
 import exudyn as exu
 import numpy as np
 import pytest
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.joint_variant import JointVariantBearing, body_inertias
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import energy_audit
+from vpocket_crb.models.analysis.results import energy_audit
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.joint_variant import JointVariantBearing, body_inertias
+from vpocket_crb.models.params.parameters import BearingParams
 
 P4 = BearingParams().replace(geometry__n_rollers=4)
 T_END = 2.0e-3
@@ -156,7 +156,7 @@ def test_explicit_solver_cannot_hold_a_generic_joint():
 
 
 def test_recording_feeds_models_results(runs):
-    """The planar-layout recording works with models.results: the energy audit closes."""
+    """The planar-layout recording works with models.analysis.results: the energy audit closes."""
     m = runs["joint"]
     arr = m.recording.arrays()
     a = energy_audit(arr, m.params, m.derived, 0, len(arr["t"]) - 1)
@@ -165,7 +165,7 @@ def test_recording_feeds_models_results(runs):
 
 
 def test_body_inertias_are_those_of_the_planar_model_about_z():
-    from vpocket_crb.models.derived import derive
+    from vpocket_crb.models.params.derived import derive
 
     d = derive(P4)
     inert = body_inertias(P4, d)

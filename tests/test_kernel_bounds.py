@@ -1,4 +1,4 @@
-"""Array lengths at the entry points of the compiled kernels (models/kernel_checks.py), and every
+"""Array lengths at the entry points of the compiled kernels (models/engines/kernel_checks.py), and every
 kernel run once on arrays of the right size.
 
 ``.ci/run`` runs this file (and tests/test_steady_start.py) a second time with
@@ -17,11 +17,11 @@ import textwrap
 import numpy as np
 import pytest
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.initial_state import quasi_static_state
-from vpocket_crb.models.kernel_checks import check_force_buffers, check_ode_state
-from vpocket_crb.models.ode_model import N_ACC, OdeBearing
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines.kernel_checks import check_force_buffers, check_ode_state
+from vpocket_crb.models.engines.ode_model import N_ACC, OdeBearing
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.start.initial_state import quasi_static_state
 
 P3 = BearingParams().replace(geometry__n_rollers=3)
 N3 = 3 * (3 + 2)  # body coordinates of 3 rollers, inner ring and cage
@@ -33,7 +33,7 @@ def test_ode_entry_refuses_a_short_state():
     short = np.concatenate([m.y[:2 * N3], np.zeros(6)])  # 6 accumulators where the kernel writes 10
     with pytest.raises(ValueError, match=rf"ODE state y must be a float64 array of shape \({2 * N3 + N_ACC},\)"):
         check_ode_state(short, m.par)
-    from vpocket_crb.models.steady_start import _burst
+    from vpocket_crb.models.run.steady_start import _burst
 
     with pytest.raises(ValueError, match="ODE state y"):
         _burst(m, short, 1e-4, 2e-5)
@@ -45,8 +45,8 @@ def test_ode_entry_refuses_a_short_state():
     bad_par[0] = 2.5
     with pytest.raises(ValueError, match="not an integer"):
         check_ode_state(m.y, bad_par)
-    # more rollers than the V-wall workspace of the kernel holds (models.ode_model.WS_STRIDE)
-    from vpocket_crb.models.ode_model import WS_STRIDE
+    # more rollers than the V-wall workspace of the kernel holds (models.engines.ode_model.WS_STRIDE)
+    from vpocket_crb.models.engines.ode_model import WS_STRIDE
 
     many = m.par.copy()
     many[0] = WS_STRIDE + 1
@@ -61,7 +61,7 @@ def test_ode_entry_refuses_a_short_state():
 
 
 def test_force_kernel_entry_refuses_wrong_buffers():
-    from vpocket_crb.models.kernel_parameters import pack_parameters
+    from vpocket_crb.models.params.kernel_parameters import pack_parameters
 
     par = pack_parameters(P3, derive(P3))
     F, rec, grec, flag = bf.make_buffers(3)
@@ -82,8 +82,8 @@ def test_every_kernel_runs_on_checked_arrays(shape):
     """bearing_forces (with _guide_pair), the ODE's _rhs and _rk4_steps, the joint variant's
     planar_jacobian and the balanced start's burst, each once on arrays of the checked sizes; the
     same state gives the same forces in both force models (independent implementations)."""
-    from vpocket_crb.models.exudyn_model import ExudynBearing
-    from vpocket_crb.models.steady_start import _burst
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+    from vpocket_crb.models.run.steady_start import _burst
 
     p = P3.replace(pocket__shape=shape)
     d = derive(p)
@@ -100,7 +100,7 @@ def test_every_kernel_runs_on_checked_arrays(shape):
     torque, w_c, y_end = _burst(ode, ode.y.copy(), 2e-4, 1e-4, samples=4)
     assert np.isfinite(torque) and np.isfinite(w_c) and y_end.shape == ode.y.shape
     if shape == "v":
-        from vpocket_crb.models.joint_variant import JointVariantBearing
+        from vpocket_crb.models.engines.joint_variant import JointVariantBearing
 
         jv = JointVariantBearing(p, step=2e-6, record_period=2e-5, bodies="planar")  # warm-up: planar_jacobian
         assert jv.flag[0] == 0.0
@@ -112,8 +112,8 @@ def test_boundscheck_run_catches_the_out_of_bounds_write(tmp_path):
     compiled RK4; the state of the right length runs."""
     code = textwrap.dedent("""
         import numpy as np
-        from vpocket_crb.models.ode_model import N_ACC, OdeBearing, _rk4_steps
-        from vpocket_crb.models.parameters import BearingParams
+        from vpocket_crb.models.engines.ode_model import N_ACC, OdeBearing, _rk4_steps
+        from vpocket_crb.models.params.parameters import BearingParams
         m = OdeBearing(BearingParams().replace(geometry__n_rollers=3), step=2e-6)
         n = 3 * (3 + 2)
         assert _rk4_steps(0.0, m.y.copy(), 2e-6, 2, m.par, np.zeros(4)) == 2

@@ -1,9 +1,12 @@
 """The compiled kernels read their parameter vectors and write their records through module-level
-integer constants (compile-time constants in numba); these tests pin every constant to its name,
-so a reordering of a layout fails here, not silently."""
+integer constants (compile-time constants in numba), all defined in
+``vpocket_crb.contact_callbacks.kernel_layout``; these tests pin every constant to its name, so a
+reordering of a layout fails here, not silently, and check that both engines read the one layout."""
 
-from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models import ode_model
+from vpocket_crb.contact_callbacks import bearing_forces, kernel_layout
+from vpocket_crb.models.engines import ode_model
+
+bf = kernel_layout
 
 USED = {
     "Z": 0, "r": 1, "l": 2, "rm": 3, "R_in": 4, "R_out": 5, "K_race": 6, "C_race": 7, "K_pocket": 8,
@@ -50,20 +53,25 @@ GREC = {"G_DRIVE_TORQUE": "drive_torque", "G_ELASTIC": "elastic_energy", "G_GUID
 ACC = {"ACC_DRIVE": "drive", "ACC_POCKET": "pocket", "ACC_RACE_IN": "raceway_inner", "ACC_RACE_OUT": "raceway_outer",
        "ACC_CHURN": "churning", "ACC_GUIDE": "cage_guide", "ACC_EQ14": "eq14_pocket",
        "ACC_EQ15_IN": "eq15_raceway_inner", "ACC_EQ15_OUT": "eq15_raceway_outer", "ACC_EQ17": "eq17_cage_guide"}
-ODE_ACC = dict(zip(("E_DRIVE", "E_POCKET", "E_RIN", "E_ROUT", "E_CHURN", "E_GUIDE", "P14", "P15I", "P15O", "P17"),
-                   ACC.values(), strict=True))
 
 
-def test_record_constants_of_both_engines_name_their_columns():
-    for mod in (bf, ode_model):
+def test_both_engines_read_the_one_layout():
+    """Every layout name either engine uses is the layout module's own object, not a copy."""
+    for mod in (bearing_forces, ode_model):
+        for name, value in vars(kernel_layout).items():
+            if name.isupper() and name in vars(mod):
+                assert vars(mod)[name] is value, (mod.__name__, name)
+    assert bearing_forces.WS_STRIDE == ode_model.WS_STRIDE == kernel_layout.MAX_ROLLERS
+
+
+def test_record_constants_name_their_columns():
+    for mod in (bf,):
         for const, name in REC.items():
             assert mod.REC_NAMES[getattr(mod, const)] == name, (mod.__name__, const)
         for const, name in GREC.items():
             assert mod.GREC_NAMES[getattr(mod, const)] == name, (mod.__name__, const)
     for const, name in ACC.items():
         assert bf.ACC_NAMES[getattr(bf, const)] == name, const
-    for const, name in ODE_ACC.items():
-        assert ode_model.ACC_NAMES[getattr(ode_model, const)] == name, const
     # the wall blocks hold walls a..d in order
     for base in ("R_FN_WALL", "R_FT_WALL", "R_U_WALL"):
         cols = [bf.REC_NAMES[getattr(bf, base) + k] for k in range(4)]
@@ -71,12 +79,13 @@ def test_record_constants_of_both_engines_name_their_columns():
 
 
 def test_flag_and_guide_layouts():
-    assert (bf.FLAG_CODE, bf.FLAG_BODY, bf.FLAG_CONTACT, bf.FLAG_TIME) == (0, 1, 2, 3) == (
-        ode_model.FLAG_CODE, ode_model.FLAG_BODY, ode_model.FLAG_CONTACT, ode_model.FLAG_TIME)
-    assert bf.FLAG_CONTACT_NAMES[bf.FLAG_POCKET_WALL] == "pocket wall"
-    assert bf.FLAG_CONTACT_NAMES[bf.FLAG_GUIDE_LAND] == "cage guide land"
-    assert ode_model.CONTACT_NAMES[int(ode_model.C_GUIDE)] == "cage guide land"
-    assert ode_model.CONTACT_NAMES[int(ode_model.C_NOT_FINITE)] == "state not finite"
-    go = [bf.GO_FJX, bf.GO_FJY, bf.GO_MJ, bf.GO_FBX, bf.GO_FBY, bf.GO_MB, bf.GO_FR, bf.GO_FT, bf.GO_FC, bf.GO_FFR,
-          bf.GO_TSH, bf.GO_USL, bf.GO_EPS, bf.GO_DELTA, bf.GO_DELTA_DOT, bf.GO_FEL]
-    assert go == list(range(bf.N_GO))
+    assert (bf.FLAG_CODE, bf.FLAG_BODY, bf.FLAG_CONTACT, bf.FLAG_TIME) == (0, 1, 2, 3)
+    assert bf.CONTACT_NAMES[bf.FLAG_INNER_RACEWAY] == "inner raceway"
+    assert bf.CONTACT_NAMES[bf.FLAG_OUTER_RACEWAY] == "outer raceway"
+    assert bf.CONTACT_NAMES[bf.FLAG_POCKET_WALL] == "pocket wall"
+    assert bf.CONTACT_NAMES[bf.FLAG_GUIDE_LAND] == "cage guide land"
+    assert bf.CONTACT_NAMES[bf.FLAG_STATE] == "state not finite"
+    bf_ = bearing_forces
+    go = [bf_.GO_FJX, bf_.GO_FJY, bf_.GO_MJ, bf_.GO_FBX, bf_.GO_FBY, bf_.GO_MB, bf_.GO_FR, bf_.GO_FT, bf_.GO_FC,
+          bf_.GO_FFR, bf_.GO_TSH, bf_.GO_USL, bf_.GO_EPS, bf_.GO_DELTA, bf_.GO_DELTA_DOT, bf_.GO_FEL]
+    assert go == list(range(bf_.N_GO))

@@ -14,7 +14,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 from vpocket_crb.contact_callbacks import laws
-from vpocket_crb.models.parameters import Raceway
+from vpocket_crb.models.params.parameters import Raceway
 
 RNG = np.random.default_rng(20240601)
 N_ROLLERS = 26

@@ -8,8 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.derived import Derived
-from vpocket_crb.models.parameters import _GROUPS, Material
+from vpocket_crb.models.params.derived import Derived
+from vpocket_crb.models.params.parameters import _GROUPS, Material
 
 ROOT = Path(__file__).resolve().parents[1]
 

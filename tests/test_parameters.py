@@ -1,4 +1,4 @@
-"""Unit tests of models/parameters.py and models/derived.py."""
+"""Unit tests of models/params/parameters.py and models/params/derived.py."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from vpocket_crb.models import derived as dv
-from vpocket_crb.models.parameters import (
+from vpocket_crb.models.params import derived as dv
+from vpocket_crb.models.params.parameters import (
     BearingParams,
     Geometry,
     Guide,

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 from vpocket_crb.contact_callbacks import pocket_geometry as pg
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 ALPHA, BETA = math.radians(40.0), math.radians(50.0)
 SIGMA = 0.15e-3

@@ -17,7 +17,7 @@ node velocities and evaluates (docs/model.md §7, §8):
 
 Each is compared with the power the kernel returns for that state through the public
 evaluation call (the rate of the accumulator integrating it), with the per-sample series of
-``models.results.paper_power_series``, and - integrated over the run by the trapezoidal rule -
+``models.analysis.results.paper_power_series``, and - integrated over the run by the trapezoidal rule -
 with the accumulated energy.  Geometry, densities and speeds are formed here from the
 parameter set, not from the model's derived quantities.
 """
@@ -29,11 +29,11 @@ import math
 import numpy as np
 import pytest
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models import ode_model
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.ode_model import OdeBearing
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import paper_power_series
+from vpocket_crb.models.analysis.results import paper_power_series
+from vpocket_crb.models.engines import ode_model
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing
+from vpocket_crb.models.params.parameters import BearingParams
 
 Z = 8
 STEP = 2e-6
@@ -117,7 +117,8 @@ def _kernel_rates(kind: str, model, arr: dict[str, np.ndarray]) -> dict[str, np.
         else:
             y = np.concatenate([arr["q"][k], arr["qd"][k], arr["acc"][k]])
             dy, _, _ = model.evaluate(y, arr["t"][k])
-            cols = (ode_model.P14, ode_model.P15I, ode_model.P15O, ode_model.E_CHURN, ode_model.P17)
+            cols = (ode_model.ACC_EQ14, ode_model.ACC_EQ15_IN, ode_model.ACC_EQ15_OUT, ode_model.ACC_CHURN,
+                    ode_model.ACC_EQ17)
             out[k] = [dy[2 * nb + c] for c in cols]
     names = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
     rates = {name: out[:, i] for i, name in enumerate(names)}

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from vpocket_crb.models import provenance as prov_mod
-from vpocket_crb.models import study as st
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.provenance import provenance
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.run import provenance as prov_mod
+from vpocket_crb.models.run.provenance import provenance
+from vpocket_crb.models.studies import study as st
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -68,7 +68,7 @@ def test_study_csv_has_a_sidecar(tmp_path):
 
 
 def test_summary_of_a_run_carries_it():
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     p = BearingParams().replace(geometry__n_rollers=6)
     summary, _, _ = run_case(p, engine="ode", t_end=2e-4, start="epicyclic", record_period=5e-5)

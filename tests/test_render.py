@@ -1,4 +1,4 @@
-"""scripts/render.py: Exudyn's own renderer draws the bearing (the graphics data of models/graphics.py)
+"""scripts/render.py: Exudyn's own renderer draws the bearing (the graphics data of models/engines/graphics.py)
 and saves PNG frames.  Headless: when no display is set, the test runs the script under xvfb-run
 (Debian packages xvfb and libgl1-mesa-dri, installed by .ci/run)."""
 

@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
-from vpocket_crb.models import initial_state
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.root_finding import brent_root
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.start import initial_state
+from vpocket_crb.models.start.root_finding import brent_root
 
 FUNCTIONS = {
     "cubic": (lambda x: (x - 0.3) * (x + 1.7) * (x - 2.9), -1.0, 1.0),
@@ -101,8 +101,9 @@ def test_case_imports_no_scipy_optimize() -> None:
     import subprocess
     import sys
 
-    code = ("import sys, vpocket_crb.commands.case, vpocket_crb.models.case, vpocket_crb.models.steady_start, "
-            "vpocket_crb.models.exudyn_model, vpocket_crb.models.initial_state; "
+    code = ("import sys, vpocket_crb.commands.case, vpocket_crb.models.run.case, "
+            "vpocket_crb.models.run.steady_start, "
+            "vpocket_crb.models.engines.exudyn_model, vpocket_crb.models.start.initial_state; "
             "print('scipy.optimize' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

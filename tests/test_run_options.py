@@ -1,4 +1,4 @@
-"""Run defaults live once (models/defaults.py); a parameter file's [run] table sets run options, the
+"""Run defaults live once (models/params/defaults.py); a parameter file's [run] table sets run options, the
 command line overrides it; the example parameter files shipped under docs/examples/ load."""
 
 from __future__ import annotations
@@ -7,13 +7,13 @@ import inspect
 from pathlib import Path
 
 import pytest
-from vpocket_crb.models import defaults
-from vpocket_crb.models.case import run_case
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.kernel_parameters import pack_parameters
-from vpocket_crb.models.ode_model import OdeBearing, model_parameters
-from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
-from vpocket_crb.models.study import DEFAULT_RUN_OPTIONS
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing, model_parameters
+from vpocket_crb.models.params import defaults
+from vpocket_crb.models.params.kernel_parameters import pack_parameters
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.run.case import run_case
+from vpocket_crb.models.studies.study import DEFAULT_RUN_OPTIONS
 
 from vpocket_crb.commands import case as case_cmd
 
@@ -82,7 +82,7 @@ def _resolved(monkeypatch, argv):
         seen.update(kw, params=params)
         raise Stop
 
-    monkeypatch.setattr("vpocket_crb.models.case.run_case", fake_run_case)
+    monkeypatch.setattr("vpocket_crb.models.run.case.run_case", fake_run_case)
     monkeypatch.setenv("VPOCKET_CRB_TRACEBACK", "1")  # the command turns other exceptions into exit 1
     with pytest.raises(Stop):
         case_cmd.main(argv)

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest_safety import ROOT, cli
-from vpocket_crb.models import checks
-from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.params import checks
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError, load_toml
 
 QUICK = ("--rollers", "6", "--engine", "ode", "--no-plots", "--quiet")
 
@@ -166,10 +166,10 @@ def test_ctrl_c_in_a_study(tmp_path):
 def test_balanced_start_failure_names_time_body_and_contact():
     """A burst from a state with roller 2 pushed 0.2 mm into the inner raceway: the message names
     the time, the roller and the contact instead of the raw flag vector."""
-    from vpocket_crb.models.derived import derive
-    from vpocket_crb.models.initial_state import quasi_static_state
-    from vpocket_crb.models.ode_model import OdeBearing, OdeDivergenceError
-    from vpocket_crb.models.steady_start import _burst
+    from vpocket_crb.models.engines.ode_model import OdeBearing, OdeDivergenceError
+    from vpocket_crb.models.params.derived import derive
+    from vpocket_crb.models.run.steady_start import _burst
+    from vpocket_crb.models.start.initial_state import quasi_static_state
 
     p = BearingParams().replace(geometry__n_rollers=6)
     q0, v0, _ = quasi_static_state(p, derive(p), 1.0)
@@ -209,7 +209,7 @@ def test_accuracy_limit_is_the_step_study_largest_step():
 def test_a_real_tiny_run_passes_the_guard():
     """The energy audit of a 6-roller, 4 ms run closes far inside the 1 % limit: summary
     "failed" is None, strict JSON."""
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     p = BearingParams().replace(geometry__n_rollers=6)
     summary, arr, _ = run_case(p, engine="ode", t_end=4e-3, start="epicyclic")
@@ -218,7 +218,7 @@ def test_a_real_tiny_run_passes_the_guard():
 
 
 def test_limits_sit_between_a_probe_that_ran_and_one_that_failed():
-    """docs/data/range_probe.csv (scripts/range_probe.py) holds the short runs behind models/checks.py."""
+    """docs/data/range_probe.csv (scripts/range_probe.py) holds the short runs behind models/params/checks.py."""
     import csv
 
     with open(ROOT / "docs" / "data" / "range_probe.csv", newline="") as fh:

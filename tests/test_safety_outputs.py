@@ -1,4 +1,4 @@
-"""A command only ever replaces what it wrote itself (models/safe_io.py, models/case.write_outputs)."""
+"""A command only ever replaces what it wrote itself (models/output/safe_io.py, models/run/case.write_outputs)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest_safety import cli, strict_load, tree
-from vpocket_crb.models import safe_io
-from vpocket_crb.models.safe_io import (
+from vpocket_crb.models.output import safe_io
+from vpocket_crb.models.output.safe_io import (
     MANIFEST,
     OutputPathError,
     check_output_folder,
@@ -120,8 +120,8 @@ def test_cli_refuses_dot_and_parents_before_simulating(workdir):
 def test_failed_run_never_replaces_a_good_result(workdir, monkeypatch, capsys):
     """An earlier good output is kept when a later run fails its self-check; the failed run is
     written where there is no good result, marked "failed" (strict JSON)."""
-    from vpocket_crb.models import case as case_mod
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.params.parameters import BearingParams
+    from vpocket_crb.models.run import case as case_mod
 
     from vpocket_crb.commands import case as case_cmd
 
@@ -131,7 +131,7 @@ def test_failed_run_never_replaces_a_good_result(workdir, monkeypatch, capsys):
     t = np.linspace(0.0, 1e-3, 11)
     arr = {"t": t, "q": np.zeros((11, n)), "qd": np.zeros((11, n)), "acc": np.zeros((11, 10)),
            "rec": np.zeros((11, 3, 24), np.float32), "grec": np.zeros((11, 12))}
-    from vpocket_crb.models.derived import derive
+    from vpocket_crb.models.params.derived import derive
 
     summary = {"failed": "energy residual +5.00 % of the drive work exceeds the limit 1 %", "energy_residual": 0.05,
                "derived": derive(p).to_dict(), "power_loss_W": {"total": math.nan}}
@@ -147,7 +147,7 @@ def test_failed_run_never_replaces_a_good_result(workdir, monkeypatch, capsys):
 def test_generated_pages_checked_and_written_only_where_stale(tmp_path, capsys):
     """update_generated_pages: --check names the stale pages (a missing one too) and writes nothing; a write
     replaces only what differs."""
-    from vpocket_crb.models.safe_io import update_generated_pages
+    from vpocket_crb.models.output.safe_io import update_generated_pages
 
     same, old, missing = tmp_path / "same.md", tmp_path / "old.md", tmp_path / "missing.md"
     same.write_text("a\n", encoding="utf-8")

@@ -1,4 +1,4 @@
-"""Exudyn's sensors of contact forces and speeds (models/sensors.py) against the model's recording,
+"""Exudyn's sensors of contact forces and speeds (models/engines/sensors.py) against the model's recording,
 the laws written out by hand, the energy accumulators, and Exudyn's own file reader."""
 
 from __future__ import annotations
@@ -14,16 +14,16 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from vpocket_crb.contact_callbacks import bearing_forces as bf  # noqa: E402
-from vpocket_crb.models.exudyn_model import ExudynBearing  # noqa: E402
-from vpocket_crb.models.parameters import BearingParams  # noqa: E402
-from vpocket_crb.models.results import COMPONENTS, window_power_means  # noqa: E402
-from vpocket_crb.models.sensors import (  # noqa: E402
+from vpocket_crb.models.analysis.results import COMPONENTS, window_power_means  # noqa: E402
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing  # noqa: E402
+from vpocket_crb.models.engines.sensors import (  # noqa: E402
     SENSORS,
     add_bearing_sensors,
     power_loss_from_sensors,
     read_sensor_files,
     sensor_columns,
 )
+from vpocket_crb.models.params.parameters import BearingParams  # noqa: E402
 
 W_24000 = 24000.0 * 2.0 * math.pi / 60.0  # rad/s
 STEP = 2.0e-6
@@ -167,7 +167,7 @@ def test_period_of_one_step_reproduces_the_accumulators():
 def test_summary_power_from_sensor_files_within_sampling_error(tmp_path):
     """`vpocket-crb case --sensor-files`: summary.json's power_loss_from_sensors_W against the
     accumulated power_loss_W within 3 sampling standard errors (estimated from successive
-    differences of the samples, models/sensors.sampling_standard_error), and the files reproduce it."""
+    differences of the samples, models/engines/sensors.sampling_standard_error), and the files reproduce it."""
     from vpocket_crb.commands.case import main
 
     out = tmp_path / "case"

@@ -1,4 +1,4 @@
-"""Stable-stage statistics (models/stable_stage.py) on synthetic signals with known answers, and one
+"""Stable-stage statistics (models/analysis/stable_stage.py) on synthetic signals with known answers, and one
 real case run through the run-until-tolerance loop."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from scipy.signal import lfilter
-from vpocket_crb.models import stable_stage as ss
+from vpocket_crb.models.analysis import stable_stage as ss
 
 DT = 1.0e-4  # s, the default recording period
 
@@ -181,8 +181,8 @@ def test_real_case_goes_through_the_main_branch():
     """A real run (8 rollers, ODE engine, balanced start) until the SE of the total dissipated power
     and of the cage speed are below tol: it stops at the first check where they are, the reported
     means are the exact accumulator means of the window, and no earlier check could have stopped it."""
-    from vpocket_crb.models.case import CHECK_EVERY, run_case
-    from vpocket_crb.models.parameters import BearingParams
+    from vpocket_crb.models.params.parameters import BearingParams
+    from vpocket_crb.models.run.case import CHECK_EVERY, run_case
 
     tol = 0.03
     p = BearingParams().replace(geometry__n_rollers=8)

@@ -27,12 +27,12 @@ import math
 import numpy as np
 import pytest
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.initial_state import quasi_static_state
-from vpocket_crb.models.ode_model import OdeBearing
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import energy_audit
+from vpocket_crb.models.analysis.results import energy_audit
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.engines.ode_model import OdeBearing
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.start.initial_state import quasi_static_state
 
 Z = 8
 STEP = 1e-6

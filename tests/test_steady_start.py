@@ -1,4 +1,4 @@
-"""The torque-balanced start (models/steady_start.py)."""
+"""The torque-balanced start (models/run/steady_start.py)."""
 
 from __future__ import annotations
 
@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.initial_state import quasi_static_state
-from vpocket_crb.models.ode_model import N_ACC
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.steady_start import _burst, _scale_set_speed, balanced_start, set_angular_momentum
+from vpocket_crb.models.engines.ode_model import N_ACC
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.run.steady_start import _burst, _scale_set_speed, balanced_start, set_angular_momentum
+from vpocket_crb.models.start.initial_state import quasi_static_state
 
 P8 = BearingParams().replace(geometry__n_rollers=8)
 
@@ -42,7 +42,7 @@ def test_balanced_start_cancels_the_net_torque():
     """At 100 N the set is braked at the epicyclic speed; from the balanced start the net
     external torque on cage + rollers (dL/dt over a burst of the free motion) is a small
     fraction of that, and the cage runs well below the epicyclic speed (skidding)."""
-    from vpocket_crb.models.ode_model import OdeBearing
+    from vpocket_crb.models.engines.ode_model import OdeBearing
 
     p = P8
     d = derive(p)
@@ -64,7 +64,7 @@ def test_acceptance_rejects_a_start_five_percent_off():
     every roller and cage speed 5 % low or high is rejected, and the error it reports is the
     imposed 5 % within the torque's scatter (default bearing: with 8 rollers a burst's torque
     scatters by more than 5 % of cage speed)."""
-    from vpocket_crb.models.steady_start import start_speed_error
+    from vpocket_crb.models.run.steady_start import start_speed_error
 
     p = BearingParams()
     z = p.geometry.n_rollers

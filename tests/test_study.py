@@ -17,9 +17,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from vpocket_crb.models import study as st
-from vpocket_crb.models.orthogonal import PAPER_LEVELS_DEG, L16_4x2_INDEX, l16_design, level_means, range_analysis
-from vpocket_crb.models.parameters import ParameterError
+from vpocket_crb.models.params.parameters import ParameterError
+from vpocket_crb.models.studies import study as st
+from vpocket_crb.models.studies.orthogonal import (
+    PAPER_LEVELS_DEG,
+    L16_4x2_INDEX,
+    l16_design,
+    level_means,
+    range_analysis,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -43,7 +49,7 @@ def fake_case(spec: st.CaseSpec) -> dict:
 def failing_case(spec: st.CaseSpec) -> dict:
     """Raises the model's DivergenceError for the 900 N cases, else as fake_case."""
     if spec.params().operating.radial_load == 900.0:
-        from vpocket_crb.models.exudyn_model import DivergenceError
+        from vpocket_crb.models.engines.exudyn_model import DivergenceError
         raise DivergenceError("roller 3 raceway penetration over limit at t = 1e-3 s")
     return fake_case(spec)
 
@@ -198,13 +204,13 @@ def test_builders_counts_options_and_errors(monkeypatch):
 
 
 def test_run_option_keys_match_run_case():
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     assert set(inspect.signature(run_case).parameters) - {"params"} == set(st.run_option_keys())
     assert {"engine", "step", "t_max", "tol", "t_end"} <= st.run_option_keys()
     assert set(st.DEFAULT_RUN_OPTIONS) <= st.run_option_keys()
     from vpocket_crb.contact_callbacks import bearing_forces as bf
-    from vpocket_crb.models.results import COMPONENTS
+    from vpocket_crb.models.analysis.results import COMPONENTS
 
     assert tuple(bf.ACC_NAMES[:len(st.ACC_COLUMNS)]) == st.ACC_COLUMNS and tuple(COMPONENTS) == st.COMPONENTS
 
@@ -380,7 +386,7 @@ def _load_script():
 
 
 def test_figures_from_csv_only(tmp_path, logdir):
-    from vpocket_crb.models import study_plots as sp
+    from vpocket_crb.models.studies import plots as sp
 
     out = tmp_path / "out"
     specs = st.v_vs_arc([12000, 24000], [100, 900]) + st.orthogonal(100.0)

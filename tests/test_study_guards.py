@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 from conftest_safety import cli, strict_load
-from vpocket_crb.models import study as st
-from vpocket_crb.models.safe_io import LOCK_NAME, MANIFEST, FolderLock, FolderLockedError, OutputPathError
+from vpocket_crb.models.output.safe_io import LOCK_NAME, MANIFEST, FolderLock, FolderLockedError, OutputPathError
+from vpocket_crb.models.studies import study as st
 
 from vpocket_crb.commands import study as study_cmd
 
@@ -45,7 +45,7 @@ def _quick_specs(*argv: str) -> list[st.CaseSpec]:
 def test_fingerprint_holds_every_option_and_parameter():
     import inspect
 
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     base = _quick_specs()[0]
     fp = st.fingerprint(base)
@@ -124,7 +124,7 @@ def test_lock_refuses_a_second_study_and_takes_over_a_stale_one(tmp_path):
 
 def test_result_guard_marks_the_row_failed(monkeypatch):
     """A run whose self-check failed is an error row (exit 1 of the study), not a good result."""
-    from vpocket_crb.models import case as case_mod
+    from vpocket_crb.models.run import case as case_mod
 
     spec = _quick_specs()[0]
     summary, arrays, _ = case_mod.run_case(spec.params(), **{**spec.run_options, "engine": "ode",
@@ -144,7 +144,7 @@ def test_workers_end_when_the_parent_is_killed(tmp_path, sig):
     log.mkdir()
     script = textwrap.dedent(f"""
         import multiprocessing.resource_tracker as rt, os, pathlib
-        from vpocket_crb.models import study as st
+        from vpocket_crb.models.studies import study as st
         from test_study_guards import sleeping_case
         if __name__ == "__main__":
             specs = st.speed_sweep([12000, 24000], 100, [st.ARC])

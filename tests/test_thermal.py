@@ -1,4 +1,4 @@
-"""The thermal network (models/thermal.py) and its coupling to the dynamics (models/thermal_coupling.py)."""
+"""The thermal network (models/thermal/network.py) and its coupling to the dynamics (models/thermal/coupling.py)."""
 
 from __future__ import annotations
 
@@ -8,9 +8,18 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import quad
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
-from vpocket_crb.models.thermal import (
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.thermal.coupling import (
+    Coupling,
+    apply_supply,
+    film_temperature,
+    run_thermal_case,
+    slowest_time_constant,
+    viscosity_law,
+    with_film_temperature,
+)
+from vpocket_crb.models.thermal.network import (
     NODES,
     Edge,
     Network,
@@ -28,15 +37,6 @@ from vpocket_crb.models.thermal import (
     parker_oil_fraction,
     steady_state,
     warm_up,
-)
-from vpocket_crb.models.thermal_coupling import (
-    Coupling,
-    apply_supply,
-    film_temperature,
-    run_thermal_case,
-    slowest_time_constant,
-    viscosity_law,
-    with_film_temperature,
 )
 
 Z = 8  # few rollers keep the coupled runs short
@@ -271,7 +271,7 @@ RUN = {"engine": "ode", "step": 2e-6, "t_max": 0.2}  # each run until its stable
 
 
 def test_coupled_iteration_reproduces_the_uncoupled_run_without_temperature_dependence():
-    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.run.case import run_case
 
     p = BearingParams().replace(geometry__n_rollers=Z, lubricant__temperature_viscosity=0.0)
     coupling = Coupling()

@@ -8,10 +8,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from vpocket_crb.models import study as st
-from vpocket_crb.models import uncertainty as uq
-from vpocket_crb.models import uncertainty_study as us
-from vpocket_crb.models.parameters import BearingParams, ParameterError
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
+from vpocket_crb.models.studies import study as st
+from vpocket_crb.models.uncertainty import spec as uq
+from vpocket_crb.models.uncertainty import study as us
 
 
 def _fake_spec(k: int) -> tuple[uq.UncertainParameter, ...]:

@@ -60,8 +60,8 @@ import exudyn.itemInterface as eii
 import matplotlib.pyplot as plt
 import numpy as np
 from vpocket_crb.contact_callbacks.laws import hertz_lee_wang
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 STEP = 1.0e-6  # s, RK4 step (docs/model.md §9: h w = 0.24 for the raceway contact)
 RELEASE_GAP = 2.0e-6  # m, the roller starts this far inside the outer raceway

@@ -55,8 +55,8 @@ import exudyn.itemInterface as eii
 import matplotlib.pyplot as plt
 import numpy as np
 from vpocket_crb.contact_callbacks.laws import hertz_lee_wang, traction_coefficient
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 STEP = 1.0e-6
 SPEED_RPM = 1500.0  # low enough for the spin-up to finish within ~1 ms

@@ -62,8 +62,8 @@ from step2_traction import contact_constants, raceway_contacts
 from vpocket_crb.contact_callbacks import laws
 from vpocket_crb.contact_callbacks.jit_cache import invalidate_stale_cache
 from vpocket_crb.contact_callbacks.laws import hertz_elastic_force, hertz_lee_wang, traction_coefficient
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 # numba's cache tracks only this file; the kernel inlines the laws, so drop the cache when they change
 if "__file__" in globals():  # a script (a notebook compiles without numba's file cache)

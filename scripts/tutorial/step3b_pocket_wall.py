@@ -66,8 +66,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from vpocket_crb.contact_callbacks.laws import hertz_lee_wang, pocket_force
 from vpocket_crb.contact_callbacks.pocket_geometry import flat_wall_gap, v_wall_normals
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 STEP = 1.0e-6  # s
 NAME = "step3b_pocket_wall"

@@ -31,7 +31,7 @@
 # %%
 """Tutorial step 4: the cage and the roller-pocket contacts, V pocket then arc pocket.
 
-From here on the package's model is used: ``models.exudyn_model.ExudynBearing`` builds the
+From here on the package's model is used: ``models.engines.exudyn_model.ExudynBearing`` builds the
 bearing of step 3 plus the cage (a 28th ``NodeRigidBody2D`` + ``ObjectRigidBody2D``), and its one
 ``ObjectGenericODE2`` calls the compiled kernel ``contact_callbacks.bearing_forces`` that adds
 the pocket walls (corrected eqs. 1-5: Hertz-Lee-Wang asperity force below the film threshold,
@@ -56,9 +56,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
 from vpocket_crb.contact_callbacks.pocket_geometry import arc_wall, flat_wall_gap, v_wall_normals
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 WALL_COLOURS = {"a": "tab:red", "b": "tab:blue", "c": "tab:orange", "d": "tab:green"}
 NAME = "step4_cage_pockets"
@@ -169,7 +169,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         res[f"{shape}_max_radial_offset_um"] = float(np.max(np.abs(sr)) * um)
         res[f"{shape}_gap_recomputed_max_err_m"] = float(np.max(np.abs(
             min_gap_field(p, d, st, sr) - rec[:, :, bf.R_GAP_MIN])))
-    fig.suptitle("Step 4: cage and pocket contacts (24 000 r/min, 100 N, 26 rollers; models.exudyn_model)")
+    fig.suptitle("Step 4: cage and pocket contacts (24 000 r/min, 100 N, 26 rollers; models.engines.exudyn_model)")
     # a fixed layout: tight_layout would cost ~1 s with these log axes
     fig.subplots_adjust(left=0.06, right=0.95, bottom=0.07, top=0.89, wspace=0.42, hspace=0.42)
     return common.finish(a, NAME, fig, res, "step 4")

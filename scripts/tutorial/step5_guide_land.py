@@ -50,9 +50,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
 from vpocket_crb.contact_callbacks.laws import short_bearing_forces
-from vpocket_crb.models.derived import derive
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.parameters import BearingParams
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.params.derived import derive
+from vpocket_crb.models.params.parameters import BearingParams
 
 COLOURS = {"inner": "tab:blue", "outer": "tab:orange"}
 NAME = "step5_guide_land"

@@ -35,7 +35,7 @@ roller 1 (angular velocity, stored in memory).  Two more are added here after co
 of the accumulator node (``NodeGenericODE2``), which are the energies integrated by RK4 with
 the motion: drive work and the dissipation of pockets, raceways, churning and guide land.
 
-The evaluation is the package's (``models.results``): the paper's eqs. (14)-(18) on the recorded
+The evaluation is the package's (``models.analysis.results``): the paper's eqs. (14)-(18) on the recorded
 samples, the truly dissipated power from the accumulators, and the audit
 W_drive = E_diss + dT + dV_elastic + dV_gravity + dV_load over the window (the second half of
 this short run: a transient, not the stable stage of docs/model.md §10).
@@ -55,9 +55,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from exudyn.plot import PlotSensor
 from vpocket_crb.contact_callbacks import bearing_forces as bf
-from vpocket_crb.models.exudyn_model import ExudynBearing
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.results import COMPONENTS, StableWindow, summarise
+from vpocket_crb.models.analysis.results import COMPONENTS, StableWindow, summarise
+from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+from vpocket_crb.models.params.parameters import BearingParams
 
 LABELS = {"pocket": "pocket\n(14)", "raceway_inner": "inner race\n(15)", "raceway_outer": "outer race\n(15)",
           "churning": "churning\n(16)", "cage_guide": "guide land\n(17)", "total": "total\n(18)"}

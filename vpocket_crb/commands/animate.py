@@ -47,7 +47,7 @@ import numpy as np
 from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.patches import Circle, Polygon, Wedge
 
-from vpocket_crb.models.safe_io import add_to_manifest, atomic_path
+from vpocket_crb.models.output.safe_io import add_to_manifest, atomic_path
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -132,8 +132,8 @@ def geometry_from_summary(summary: dict[str, Any]) -> Geometry:
         g, pk, gd = inp["geometry"], inp["pocket"], inp["guide"]
         der = summary.get("derived")
         if der is None:  # older summaries: derive from the inputs
-            from vpocket_crb.models.derived import derive
-            from vpocket_crb.models.parameters import BearingParams
+            from vpocket_crb.models.params.derived import derive
+            from vpocket_crb.models.params.parameters import BearingParams
             der = derive(BearingParams.from_dict(inp)).to_dict()
         return Geometry(
             z=int(g["n_rollers"]), r=0.5 * float(g["roller_diameter"]), rm=0.5 * float(der["pitch_diameter_m"]),

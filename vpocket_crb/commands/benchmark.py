@@ -14,14 +14,14 @@ as wall time and as the process's CPU time (on a shared machine the CPU time is 
 of the two; the ratios ``ratio_*`` are formed from it):
   1. our Exudyn model with all the physics (compiled force callback, recording at the
      default period, chunked runs with convergence checks as run_case uses them);
-     1b. the same with the contact-force and speed sensors (models/sensors.py) at the default
+     1b. the same with the contact-force and speed sensors (models/engines/sensors.py) at the default
      period (ratio_sensors_to_model);
   2. its floors (benchmarks/callback_overhead.py): the same bodies alone, with the
      generic ODE2 object and an empty Python force callback, and with the callback's crossing of
      the arrays but no kernel;
   3. benchmarks/builtin_contact.py: the same bodies, solver and step with Exudyn's built-in
      ObjectContactSphereSphere at the raceways and no Python per step;
-  4. the hand-written ODE (models/ode_model.py);
+  4. the hand-written ODE (models/engines/ode_model.py);
   5. model and ODE on the arc pocket (for the study estimate).
 Then the default case end to end, as a user types it (`python scripts/run_case.py`), in
 a subprocess, three times (the fastest reported, all kept): its wall time, its peak resident
@@ -49,9 +49,9 @@ import sys
 import time
 from pathlib import Path
 
-from vpocket_crb.models.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.output.safe_io import atomic_write_text
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.run.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -67,7 +67,7 @@ def _timed(run) -> tuple[float, float, int]:
 
 def time_model(n_steps: int, step: float, params: BearingParams | None = None) -> tuple[float, float]:
     """(wall, CPU) ms per step of the full Exudyn model (fresh model, n_steps from the epicyclic start)."""
-    from vpocket_crb.models.exudyn_model import ExudynBearing
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 
     m = ExudynBearing(params or BearingParams(), step=step, record_period=DEFAULT_RECORD_PERIOD, sensors=False)
 
@@ -80,9 +80,9 @@ def time_model(n_steps: int, step: float, params: BearingParams | None = None) -
 
 def time_model_sensors(n_steps: int, step: float) -> tuple[float, float]:
     """(wall, CPU) ms per step of the same model with the contact-force and speed sensors of
-    models/sensors.py, stored in memory at the default period (what run_case adds)."""
-    from vpocket_crb.models.exudyn_model import ExudynBearing
-    from vpocket_crb.models.sensors import add_bearing_sensors
+    models/engines/sensors.py, stored in memory at the default period (what run_case adds)."""
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
+    from vpocket_crb.models.engines.sensors import add_bearing_sensors
 
     m = ExudynBearing(BearingParams(), step=step, record_period=DEFAULT_RECORD_PERIOD, sensors=False)
     add_bearing_sensors(m)
@@ -95,7 +95,7 @@ def time_model_sensors(n_steps: int, step: float) -> tuple[float, float]:
 
 
 def time_ode(n_steps: int, step: float, params: BearingParams | None = None) -> tuple[float, float]:
-    from vpocket_crb.models.ode_model import OdeBearing
+    from vpocket_crb.models.engines.ode_model import OdeBearing
 
     m = OdeBearing(params or BearingParams(), step=step, record_period=DEFAULT_RECORD_PERIOD)
 
@@ -142,7 +142,7 @@ def study_estimate(cpu_ms: dict[str, float], step: float, start_simulated_s: flo
             with open(path, newline="") as fh:
                 for row in csv.DictReader(fh):
                     cases.setdefault(row["case_id"], row)
-    start_step = 4.0e-6  # models.steady_start.balanced_start's default
+    start_step = 4.0e-6  # models.run.steady_start.balanced_start's default
     total = 0.0
     for row in cases.values():
         arc = row["pocket"] == "arc"
@@ -161,7 +161,7 @@ def full_study(out: Path, workers: int = 2) -> dict:
            "--workers", str(workers), "--quiet"]
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-    from vpocket_crb.models.study import DEFAULT_RUN_OPTIONS
+    from vpocket_crb.models.studies.study import DEFAULT_RUN_OPTIONS
 
     wall = time.perf_counter() - t0
     return {"command": " ".join(["python", "scripts/run_study.py"] + cmd[2:]), "wall_s": wall,
@@ -170,10 +170,10 @@ def full_study(out: Path, workers: int = 2) -> dict:
 
 def _start_phases() -> dict[float, str]:
     """The phase of a balanced start's burst by its duration / s: the defaults of
-    :func:`~vpocket_crb.models.steady_start.balanced_start` (bracketing, refinement, acceptance)."""
+    :func:`~vpocket_crb.models.run.steady_start.balanced_start` (bracketing, refinement, acceptance)."""
     import inspect
 
-    from vpocket_crb.models.steady_start import balanced_start
+    from vpocket_crb.models.run.steady_start import balanced_start
 
     d = {k: v.default for k, v in inspect.signature(balanced_start).parameters.items()}
     return {d["bracket_burst"]: "bracket", d["burst"]: "refine", d["accept_burst"]: "accept"}
@@ -258,8 +258,9 @@ def end_to_end(out: Path) -> dict:
 
 
 # what a case imports (the modules of ``python scripts/run_case.py``), and what it no longer imports
-CASE_MODULES = ("vpocket_crb.commands.case", "vpocket_crb.models.case", "vpocket_crb.models.steady_start",
-                "vpocket_crb.models.exudyn_model", "vpocket_crb.models.ode_model", "vpocket_crb.models.plots")
+CASE_MODULES = ("vpocket_crb.commands.case", "vpocket_crb.models.run.case", "vpocket_crb.models.run.steady_start",
+                "vpocket_crb.models.engines.exudyn_model", "vpocket_crb.models.engines.ode_model",
+                "vpocket_crb.models.plotting.case_plots")
 LEFT_OUT_MODULES = ("scipy.optimize",)
 
 
@@ -479,7 +480,7 @@ def main(argv: list[str] | None = None) -> int:
         print("full study ...", file=sys.stderr)
         result["full_study"] = full_study(a.out / "study")
         result["full_study_wall_s"] = result["full_study"]["wall_s"]
-    from vpocket_crb.models.provenance import provenance
+    from vpocket_crb.models.run.provenance import provenance
 
     result["provenance"] = provenance({"step": a.step, "steps_per_round": n, "rounds": rounds, "quick": a.quick,
                                        "no_study": a.no_study}, BearingParams())
@@ -490,7 +491,8 @@ def main(argv: list[str] | None = None) -> int:
                      ("ode", "hand-written ODE"), ("model_arc", "Exudyn model, arc pocket"),
                      ("ode_arc", "hand-written ODE, arc pocket")):
         print(f"{label:30s}{best_cpu[k]:12.4f}{best[k]:14.4f}")
-    print(f"with the sensors of models/sensors.py at the default period: {best_cpu['model_sensors']:.4f} ms/step, "
+    print(f"with the sensors of models/engines/sensors.py at the default period: "
+          f"{best_cpu['model_sensors']:.4f} ms/step, "
           f"{result['ratio_sensors_to_model']:.3f} x the model without (CPU time)")
     print(f"model / empty callback {result['ratio_model_to_empty_callback']:.2f}, "
           f"ODE / built-in {result['ratio_ode_to_builtin']:.3f} (CPU time)")

@@ -24,8 +24,9 @@ import sys
 from pathlib import Path
 
 from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs
-from vpocket_crb.models import defaults, interrupt
-from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.params import defaults
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.run import interrupt
 
 PROG = "run_case.py"
 D = defaults.RUN_DEFAULTS
@@ -49,7 +50,8 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
                     help="accept a --step beyond the step study's accuracy limit (4e-6 s)")
     ap.add_argument("--record-period", type=float, help=f"recording period / s [{D['record_period']:g}]")
     ap.add_argument("--start", choices=defaults.STARTS,
-                    help=f"initial state: torque-balanced (models/steady_start.py) or epicyclic speeds [{D['start']}]")
+                    help="initial state: torque-balanced (models/run/steady_start.py) or epicyclic "
+                         f"speeds [{D['start']}]")
     ap.add_argument("--speed-fraction", type=float,
                     help="with --start epicyclic: initial roller and cage speed as a fraction of the epicyclic "
                          f"speed [{D['speed_fraction']:g}]")
@@ -58,7 +60,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
                          f"below this fraction of the means (or --t-max) [{D['tol']:g}]")
     ap.add_argument("--sensor-files", action="store_true",
                     help="also write the Exudyn sensors (contact forces, sliding speeds, body speeds; "
-                         "models/sensors.py) as Exudyn sensor files under OUT/sensors/ (engine exudyn)")
+                         "models/engines/sensors.py) as Exudyn sensor files under OUT/sensors/ (engine exudyn)")
     ap.add_argument("--out", default="out/default_case", help="output folder (new, empty or an earlier output)")
     ap.add_argument("--no-plots", action="store_true", help="skip the figures")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -95,8 +97,8 @@ _OPTION_NAMES = {k: "--" + k.replace("_", "-") for k in ("step", "t_end", "t_max
 
 def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
     """Every check that can be made before simulating (ParameterError naming the option)."""
-    from vpocket_crb.models.checks import check_run_options, check_run_range
-    from vpocket_crb.models.safe_io import check_output_folder
+    from vpocket_crb.models.output.safe_io import check_output_folder
+    from vpocket_crb.models.params.checks import check_run_options, check_run_range
 
     if a.speed is not None and a.speed <= 0:
         raise ParameterError(f"--speed must be > 0 r/min, got {a.speed}")
@@ -177,8 +179,8 @@ def _main(argv: list[str] | None) -> int:
 
 
 def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Path | None) -> int:
-    from vpocket_crb.models.case import holds_good_result, run_case, write_outputs
-    from vpocket_crb.models.safe_io import OutputPathError, strict_json
+    from vpocket_crb.models.output.safe_io import OutputPathError, strict_json
+    from vpocket_crb.models.run.case import holds_good_result, run_case, write_outputs
 
     def keep_or_write(summary: dict, arr: dict, what: str) -> None:
         if holds_good_result(out):
@@ -203,13 +205,13 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
             return _fail(f"the {a.start} start failed: {err}", 1)
         print(f"{PROG}: the simulation diverged: {err}", file=sys.stderr)
         if len(model.recording.t) > 4:
-            from vpocket_crb.models.results import detect_stable_window, summarise
+            from vpocket_crb.models.analysis.results import detect_stable_window, summarise
             arr = model.recording.arrays()
             win = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1])
             summary = summarise(arr, params, model.derived, win, getattr(model, "steps_done", 0), a.step, 0.0)
             summary["diverged"] = str(err)
             summary["failed"] = f"diverged: {err}"
-            from vpocket_crb.models.provenance import provenance
+            from vpocket_crb.models.run.provenance import provenance
 
             summary["provenance"] = provenance({k: getattr(a, k) for k in D}, params)
             keep_or_write(summary, arr, "diverged")

@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from vpocket_crb.models.parameters import BearingParams, ParameterError
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 
 
 def add_thermal_arguments(ap: argparse.ArgumentParser) -> None:
@@ -30,8 +30,8 @@ def thermal_inputs(a: argparse.Namespace) -> tuple | None:
         if given:
             raise ParameterError(f"{', '.join(given)} need --thermal")
         return None
-    from vpocket_crb.models.thermal import OilSupply, ThermalParams, load_thermal_toml
-    from vpocket_crb.models.thermal_coupling import Coupling
+    from vpocket_crb.models.thermal.coupling import Coupling
+    from vpocket_crb.models.thermal.network import OilSupply, ThermalParams, load_thermal_toml
 
     tp, supply = load_thermal_toml(a.params) if a.params else (ThermalParams(), OilSupply())
     upd = {k: v for k, v in (("flow_l_min", a.oil_flow), ("inlet_temperature_C", a.oil_inlet_temp),
@@ -43,10 +43,10 @@ def run_thermal(a: argparse.Namespace, params: BearingParams, out: Path, tp: obj
                 coupling: object) -> int:
     """The coupled run; its outputs go into ``out`` (checked by the case command) in one atomic folder
     swap, and a run that failed a self-check is reported as failed (exit 1) without replacing anything."""
-    from vpocket_crb.models.case import write_outputs
-    from vpocket_crb.models.safe_io import strict_json
-    from vpocket_crb.models.thermal_coupling import run_thermal_case
-    from vpocket_crb.models.thermal_plots import write_thermal_outputs
+    from vpocket_crb.models.output.safe_io import strict_json
+    from vpocket_crb.models.run.case import write_outputs
+    from vpocket_crb.models.thermal.coupling import run_thermal_case
+    from vpocket_crb.models.thermal.plots import write_thermal_outputs
 
     try:
         summary, arr, _, res = run_thermal_case(

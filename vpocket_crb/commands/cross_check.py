@@ -1,4 +1,4 @@
-"""Cross-check the Exudyn model against the independent hand-written ODE (models.ode_model).
+"""Cross-check the Exudyn model against the independent hand-written ODE (models.engines.ode_model).
 
     python scripts/cross_check.py --out DIR [--speed RPM --load N --pocket v|arc --alpha DEG
                                   --beta DEG --rollers Z --horizon S --step H --speed-fraction F]
@@ -20,10 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from vpocket_crb.models.defaults import MODEL_RECORD_PERIOD
-from vpocket_crb.models.ode_model import ACC_NAMES, R_FN_IN, R_FN_OUT, R_FN_WALL, R_FT_WALL, R_U_WALL, OdeBearing
-from vpocket_crb.models.parameters import BearingParams, ParameterError
-from vpocket_crb.models.safe_io import atomic_write_text, strict_json
+from vpocket_crb.contact_callbacks.kernel_layout import ACC_NAMES, R_FN_IN, R_FN_OUT, R_FN_WALL, R_FT_WALL, R_U_WALL
+from vpocket_crb.models.engines.ode_model import OdeBearing
+from vpocket_crb.models.output.safe_io import atomic_write_text, strict_json
+from vpocket_crb.models.params.defaults import MODEL_RECORD_PERIOD
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -182,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
     if out.exists() and not out.is_dir():
         ap.error(f"--out {out} exists and is not a directory")
 
-    from vpocket_crb.models.exudyn_model import ExudynBearing
+    from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 
     z = params.geometry.n_rollers
     ode = OdeBearing(params, step=args.step, record_period=args.record_period,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Uncertainty and sensitivity of the answers over the unstated parameters (models/uncertainty.toml).
+"""Uncertainty and sensitivity of the answers over the unstated parameters (models/uncertainty/spec.toml).
 
     vpocket-crb sensitivity all --out out/uq --data-dir docs/data --fig-dir docs/figures/uncertainty
     vpocket-crb sensitivity morris --out out/uq --points 24000rpm_100N
@@ -22,15 +22,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from vpocket_crb.models import uncertainty as uq
-from vpocket_crb.models.defaults import STUDY_ENGINE
-from vpocket_crb.models.parameters import ParameterError
+from vpocket_crb.models.params.defaults import STUDY_ENGINE
+from vpocket_crb.models.params.parameters import ParameterError
+from vpocket_crb.models.uncertainty import spec as uq
 
 PROG = "vpocket-crb sensitivity"
 
 
 def parse(argv: list[str] | None) -> argparse.Namespace:
-    from vpocket_crb.models.uncertainty_study import ANALYSES
+    from vpocket_crb.models.uncertainty.study import ANALYSES
 
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("analysis", choices=(*ANALYSES, "all", "plot"))
@@ -56,8 +56,8 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 some case failed, 2 bad input)."""
-    from vpocket_crb.models import uncertainty_plots as up
-    from vpocket_crb.models import uncertainty_study as us
+    from vpocket_crb.models.uncertainty import plots as up
+    from vpocket_crb.models.uncertainty import study as us
 
     a = parse(argv)
     data_dir = a.data_dir or a.out

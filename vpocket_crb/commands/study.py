@@ -32,9 +32,9 @@ import math
 import sys
 from pathlib import Path
 
-from vpocket_crb.models import interrupt
-from vpocket_crb.models import study as st
-from vpocket_crb.models.parameters import ParameterError
+from vpocket_crb.models.params.parameters import ParameterError
+from vpocket_crb.models.run import interrupt
+from vpocket_crb.models.studies import study as st
 
 STUDIES = ("speed", "load", "orthogonal", "v_vs_arc", "all", "early")
 EARLY_SUBDIR = "early_window"  # its cases differ from the stable-stage ones only in run options
@@ -109,7 +109,7 @@ def build_specs(a: argparse.Namespace) -> list[st.CaseSpec]:
 
 
 def _plot(out: Path) -> list[Path]:
-    from vpocket_crb.models.study_plots import plot_all
+    from vpocket_crb.models.studies.plots import plot_all
 
     return plot_all(out)
 
@@ -193,14 +193,14 @@ def _main(argv: list[str] | None) -> int:
         _positive("--step", a.step)
         _positive("--t-max", a.t_max)
         _positive("--tol", a.tol)
-        from vpocket_crb.models.checks import check_run_options
+        from vpocket_crb.models.params.checks import check_run_options
 
         check_run_options({"step": a.step if a.step is not None else st.DEFAULT_RUN_OPTIONS["step"],
                            "t_max": a.t_max if a.t_max is not None else st.DEFAULT_RUN_OPTIONS["t_max"]},
                           {"step": "--step", "t_max": "--t-max", "allow_coarse_step": "a smaller --step"})
         if a.study == "early":
             a.out = a.out / EARLY_SUBDIR
-        from vpocket_crb.models.safe_io import check_output_folder
+        from vpocket_crb.models.output.safe_io import check_output_folder
 
         check_output_folder(a.out, option="--out", kind="study", replace=False)
         specs = build_specs(a)

@@ -1,0 +1,120 @@
+"""The layout of the compiled kernels' arrays, defined once for both engines and the tests.
+
+The Exudyn force kernel (:mod:`vpocket_crb.contact_callbacks.bearing_forces`) and the hand-written ODE
+twin (:mod:`vpocket_crb.models.engines.ode_model`) read their parameters from a float64 vector and write
+their records into float64 arrays; the positions are module-level integers, which numba freezes into
+the machine code as constants (a named slot costs nothing). Both engines record the same quantities in
+the same columns, so that the results module, the studies and the cross-check read either recording.
+
+* accumulators ``ACC_*``: energies / J (their rates are the powers / W), ``N_ACC`` of them;
+* per-roller record columns ``R_*`` (forces / N, sliding speeds / (m/s), powers / W, interferences / m);
+* global record entries ``G_*``;
+* the divergence flag ``[code, body, contact, time]`` (``FLAG_*``) and its contact codes;
+* the Exudyn kernel's parameter slots ``P_*`` and the ODE twin's own ``Q_*`` (the twin packs its vector
+  from the parameter set independently: :func:`vpocket_crb.models.engines.ode_model.model_parameters`).
+"""
+
+from __future__ import annotations
+
+#: Largest roller count the kernels take (the rows of their per-roller workspaces).
+MAX_ROLLERS = 64
+
+# -- accumulators (energies, J): drive work, the dissipation per component, and the time integrals of
+# the paper's formulas eqs. 14, 15 (inner, outer) and 17 (eq. 16 is the churning dissipation itself)
+ACC_NAMES = ("drive", "pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide",
+             "eq14_pocket", "eq15_raceway_inner", "eq15_raceway_outer", "eq17_cage_guide")
+ACC_DRIVE, ACC_POCKET, ACC_RACE_IN, ACC_RACE_OUT, ACC_CHURN, ACC_GUIDE = range(6)
+ACC_EQ14, ACC_EQ15_IN, ACC_EQ15_OUT, ACC_EQ17 = range(6, 10)
+N_ACC = len(ACC_NAMES)
+
+# -- per-roller record columns
+WALLS = "abcd"  # pocket walls (the arc pocket uses a = leading arc, c = trailing arc)
+N_WALLS = len(WALLS)
+REC_NAMES = (["Fn_in", "Ft_in", "u_in", "Fn_out", "Ft_out", "u_out"]
+             + [f"Fn_{w}" for w in WALLS] + [f"Ft_{w}" for w in WALLS] + [f"u_{w}" for w in WALLS]
+             + ["F_drag", "P_drag", "P_pocket", "delta_in", "delta_out", "gap_min"])
+(R_FN_IN, R_FT_IN, R_U_IN, R_FN_OUT, R_FT_OUT, R_U_OUT) = range(6)
+R_FN_WALL = 6  # N_WALLS columns from here, one per wall
+R_FT_WALL = R_FN_WALL + N_WALLS
+R_U_WALL = R_FT_WALL + N_WALLS
+R_F_DRAG, R_P_DRAG, R_P_POCKET, R_DELTA_IN, R_DELTA_OUT, R_GAP_MIN = range(R_U_WALL + N_WALLS, R_U_WALL + N_WALLS + 6)
+N_REC = len(REC_NAMES)
+
+# -- global record entries
+GREC_NAMES = ("drive_torque", "elastic_energy", "guide_F_radial", "guide_F_tangential", "guide_F_contact",
+              "guide_F_friction", "guide_shear_torque", "guide_u_slide", "guide_eps", "P_guide",
+              "P_race_in", "P_race_out")
+(G_DRIVE_TORQUE, G_ELASTIC, G_GUIDE_FR, G_GUIDE_FT, G_GUIDE_FC, G_GUIDE_FRICTION, G_GUIDE_TORQUE,
+ G_GUIDE_U, G_GUIDE_EPS, G_P_GUIDE, G_P_RACE_IN, G_P_RACE_OUT) = range(12)
+N_GREC = len(GREC_NAMES)
+
+# -- divergence flag [code, body, contact, time]: set once, at the first failure
+FLAG_CODE, FLAG_BODY, FLAG_CONTACT, FLAG_TIME = range(4)
+N_FLAG = 4
+FLAG_OVER_LIMIT = 1.0  # code: a contact's interference beyond the penetration limit
+FLAG_NOT_FINITE = 2.0  # code: the state is not finite (the ODE twin's integrator checks it)
+CONTACT_NAMES = ("inner raceway", "outer raceway", "pocket wall", "cage guide land", "state not finite")
+FLAG_INNER_RACEWAY, FLAG_OUTER_RACEWAY, FLAG_POCKET_WALL, FLAG_GUIDE_LAND, FLAG_STATE = range(5)  # contact codes
+
+# -- the Exudyn force kernel's parameter vector
+P_NAMES = (
+    "Z", "r", "l", "rm", "R_in", "R_out", "K_race", "C_race", "K_pocket", "C_pocket",
+    "K_guide", "C_guide", "tA", "tB", "tC", "tD", "v_reg", "eta", "sigma", "delta_cl", "mu_n",
+    "k_couette", "v_shape", "alpha", "beta", "lim_out", "lim_in", "R_land", "c_guide",
+    "L_land", "n_lands", "delta_cg", "mu_guide", "inner_guided", "rho_mix", "C_D", "g",
+    "W", "m_ring", "m_roller", "m_cage", "pen_limit", "shear_fraction",
+)
+P = {name: i for i, name in enumerate(P_NAMES)}
+N_PAR = len(P_NAMES)
+# one module constant per entry of P_NAMES (numba freezes module-level ints as compile-time
+# constants, so the names cost nothing); tests/test_kernel_layout.py checks both agree
+P_Z = 0
+P_R = 1
+P_L = 2
+P_RM = 3
+P_R_IN = 4
+P_R_OUT = 5
+P_K_RACE = 6
+P_C_RACE = 7
+P_K_POCKET = 8
+P_C_POCKET = 9
+P_K_GUIDE = 10
+P_C_GUIDE = 11
+P_TA = 12
+P_TB = 13
+P_TC = 14
+P_TD = 15
+P_V_REG = 16
+P_ETA = 17
+P_SIGMA = 18
+P_DELTA_CL = 19
+P_MU_N = 20
+P_K_COUETTE = 21
+P_V_SHAPE = 22
+P_ALPHA = 23
+P_BETA = 24
+P_LIM_OUT = 25
+P_LIM_IN = 26
+P_R_LAND = 27
+P_GUIDE_CLEARANCE = 28
+P_L_LAND = 29
+P_N_LANDS = 30
+P_DELTA_CG = 31
+P_MU_GUIDE = 32
+P_INNER_GUIDED = 33
+P_RHO_MIX = 34
+P_C_D = 35
+P_G = 36
+P_W = 37
+P_M_RING = 38
+P_M_ROLLER = 39
+P_M_CAGE = 40
+P_PEN_LIMIT = 41
+P_SHEAR_FRACTION = 42
+
+# -- the ODE twin's parameter vector
+(Q_Z, Q_R, Q_L, Q_RM, Q_RIN, Q_ROUT, Q_KR, Q_CR, Q_KP, Q_CP, Q_KG, Q_CG, Q_TA, Q_TB, Q_TC, Q_TD,
+ Q_VREG, Q_ETA, Q_SIG, Q_DCL, Q_MUN, Q_KCOU, Q_VSHAPE, Q_ALPHA, Q_BETA, Q_LIMO, Q_LIMI, Q_RLAND,
+ Q_CLAND, Q_LLAND, Q_NLAND, Q_DCG, Q_MUG, Q_INNER, Q_RHO, Q_CD, Q_G, Q_W, Q_MI, Q_II, Q_MR, Q_IR,
+ Q_MC, Q_IC, Q_PEN, Q_SHEAR, Q_TSCALE, Q_DSCALE) = range(48)
+N_Q = 48

@@ -1,0 +1,180 @@
+"""Post-processing of a recorded run: stable stage, power loss (eqs. 14-18), energy audit.
+
+Means of powers come from the energy accumulators (integrated with the same RK4 stages as
+the motion), so a window mean is exact: (E(t1) - E(t0)) / (t1 - t0).  This holds for the
+dissipation per component and for the paper's formulas (eqs. 14-17 are accumulators too,
+``PAPER_ACC``); ``paper_power_series`` evaluates eqs. 14-18 on the recorded samples for the
+time-series figures and as an independent check of the accumulated values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from vpocket_crb.contact_callbacks import bearing_forces as bf
+from vpocket_crb.models.analysis.stable_stage import CRITERION, MIN_WINDOW, StableStats, analyse, window_standard_errors
+from vpocket_crb.models.params.derived import Derived
+from vpocket_crb.models.params.parameters import BearingParams
+
+COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+DISSIPATION = slice(1, 6)  # accumulator columns of the dissipation per component (COMPONENTS order)
+# accumulator columns holding the time integrals of eqs. 14-17, per component (eq. 16 is the churning dissipation)
+PAPER_ACC = {"pocket": bf.ACC_EQ14, "raceway_inner": bf.ACC_EQ15_IN, "raceway_outer": bf.ACC_EQ15_OUT,
+             "churning": bf.ACC_CHURN, "cage_guide": bf.ACC_EQ17}
+
+
+@dataclass(frozen=True)
+class StableWindow:
+    t0: float
+    t1: float
+    i0: int
+    i1: int
+    converged: bool
+    criterion: str
+    stats: StableStats | None = None  # the steady-state statistics behind the window
+
+
+def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i1: int) -> tuple[float, float]:
+    """(mean total dissipated power, mean cage speed) over samples i0..i1."""
+    dt = t[i1] - t[i0]
+    if dt <= 0:
+        return math.nan, math.nan
+    return (float(np.sum(acc[i1, DISSIPATION] - acc[i0, DISSIPATION]) / dt),
+            float((theta_c[i1] - theta_c[i0]) / dt))
+
+
+def window_power_means(t: np.ndarray, acc: np.ndarray, i0: int, i1: int
+                       ) -> tuple[dict[str, float], dict[str, float]]:
+    """(dissipated power, eqs. 14-18 power) per component and total over samples i0..i1, W:
+    exact window means of the accumulated energies, (E(t1) - E(t0)) / (t1 - t0)."""
+    dt = t[i1] - t[i0]
+    diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
+    diss["total"] = float(sum(diss.values()))
+    paper = {name: float((acc[i1, col] - acc[i0, col]) / dt) for name, col in PAPER_ACC.items()}
+    paper["total"] = float(sum(paper.values()))
+    return diss, paper
+
+
+def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
+                         min_window: float = MIN_WINDOW) -> StableWindow:
+    """The stable stage: from the MSER-5 end of the transient to the end of the run, converged
+    when the autocorrelation-aware standard errors of the mean total dissipated power and
+    the mean cage speed are below ``tol`` of the means (models.analysis.stable_stage.analyse)."""
+    s = analyse(t, acc, theta_c, tol=tol, min_window=min_window)
+    return StableWindow(s.t0, s.t1, s.i0, s.i1, s.converged,
+                        CRITERION.format(min_window=f"{min_window * 1e3:g}", tol=tol), s)
+
+
+def kinetic_energy(q: np.ndarray, qd: np.ndarray, d: Derived, z: int) -> np.ndarray:
+    m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
+    inertia = np.array([d.inner_ring_inertia_kg_m2] + [d.roller_inertia_kg_m2] * z + [d.cage_inertia_kg_m2])
+    v = qd.reshape(qd.shape[0], z + 2, 3)
+    return 0.5 * np.sum(m * (v[..., 0] ** 2 + v[..., 1] ** 2) + inertia * v[..., 2] ** 2, axis=1)
+
+
+def potential_energy(q: np.ndarray, p: BearingParams, d: Derived, z: int) -> np.ndarray:
+    """Gravity on every body and the radial load (a constant force -W e_y on the inner ring)."""
+    m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
+    y = q.reshape(q.shape[0], z + 2, 3)[..., 1]
+    return p.operating.gravity * (y @ m) + p.operating.radial_load * y[:, 0]
+
+
+def energy_audit(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, i0: int, i1: int) -> dict[str, float]:
+    """Drive work = dissipation + change of kinetic, elastic and potential energy, over i0..i1."""
+    z = p.geometry.n_rollers
+    q, qd, acc, grec = arr["q"], arr["qd"], arr["acc"], arr["grec"]
+    ke = kinetic_energy(q[[i0, i1]], qd[[i0, i1]], d, z)
+    pe = potential_energy(q[[i0, i1]], p, d, z)
+    el = grec[[i0, i1], bf.G_ELASTIC]
+    w_drive = float(acc[i1, 0] - acc[i0, 0])
+    diss = float(np.sum(acc[i1, DISSIPATION] - acc[i0, DISSIPATION]))
+    d_ke, d_pe, d_el = float(ke[1] - ke[0]), float(pe[1] - pe[0]), float(el[1] - el[0])
+    residual = w_drive - diss - d_ke - d_pe - d_el
+    scale = max(abs(w_drive), abs(diss), 1e-30)
+    return {"drive_work_J": w_drive, "dissipated_J": diss, "delta_kinetic_J": d_ke, "delta_potential_J": d_pe,
+            "delta_elastic_J": d_el, "residual_J": residual, "relative_residual": residual / scale}
+
+
+def paper_power_series(arr: dict[str, np.ndarray], p: BearingParams, d: Derived) -> dict[str, np.ndarray]:
+    """Eqs. (14)-(18) evaluated at each recorded sample (for time-series figures; window
+    means use the accumulated integrals, ``PAPER_ACC``, which a test compares with these).
+
+    (14) pocket: sum over rollers and walls of 1/2 D_r |omega_m| |T_n| (omega_m the roller's
+         spin, as printed); (15) raceways: sum |T_N V_N| with the sliding speed V_N;
+    (16) churning, restored: sum 1/2 rho_e C_D D l |v|^3; (17) guide: 1/2 D_b |F_friction|
+    |omega_b - omega_ring| with the land friction mu F_b; (18) their sum."""
+    z = p.geometry.n_rollers
+    rec = arr["rec"].astype(float)
+    qd = arr["qd"].reshape(len(arr["t"]), z + 2, 3)
+    spin = np.abs(qd[:, 1:z + 1, 2])
+    t_walls = np.abs(rec[:, :, bf.R_FT_WALL:bf.R_FT_WALL + 4]).sum(axis=2)
+    pocket = np.sum(0.5 * p.geometry.roller_diameter * spin * t_walls, axis=1)
+    race_in = np.sum(np.abs(rec[:, :, bf.R_FT_IN] * rec[:, :, bf.R_U_IN]), axis=1)
+    race_out = np.sum(np.abs(rec[:, :, bf.R_FT_OUT] * rec[:, :, bf.R_U_OUT]), axis=1)
+    churn = np.sum(rec[:, :, bf.R_P_DRAG], axis=1)
+    land = qd[:, 0, 2] if p.guide.guidance == "inner" else np.zeros(len(arr["t"]))
+    guide = 0.5 * d.guide_land_diameter_m * np.abs(arr["grec"][:, bf.G_GUIDE_FRICTION]) * np.abs(qd[:, -1, 2] - land)
+    total = pocket + race_in + race_out + churn + guide
+    return {"pocket": pocket, "raceway_inner": race_in, "raceway_outer": race_out, "churning": churn,
+            "cage_guide": guide, "total": total}
+
+
+def summarise(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, window: StableWindow,
+              steps: int, step: float, wall: float) -> dict[str, Any]:
+    """The summary.json content (see README / docs/model.md for the keys)."""
+    z = p.geometry.n_rollers
+    t, acc = arr["t"], arr["acc"]
+    i0, i1 = window.i0, window.i1
+    dt = t[i1] - t[i0]
+    diss, power = window_power_means(t, acc, i0, i1)
+    sl = slice(i0, i1 + 1)
+    theta_c = arr["q"][:, -1]
+    w_c = float((theta_c[i1] - theta_c[i0]) / dt)
+    w_epi = d.epicyclic_cage_speed_rad_s
+    rec = arr["rec"][sl].astype(float)
+    walls = {w: float(np.max(rec[:, :, bf.R_FN_WALL + k])) for k, w in enumerate("abcd")}
+    audit = energy_audit(arr, p, d, i0, i1)
+    se = window_standard_errors(t, acc, i0, i1)  # per accumulator column, W
+    diss_se = {name: float(se[k + 1]) for k, name in enumerate(COMPONENTS)}
+    diss_se["total"] = float(window_standard_errors(t, acc[:, DISSIPATION].sum(axis=1), i0, i1))
+    power_se = {name: float(se[col]) for name, col in PAPER_ACC.items()}
+    power_se["total"] = float(window_standard_errors(t, acc[:, list(PAPER_ACC.values())].sum(axis=1), i0, i1))
+    w_c_se = float(window_standard_errors(t, theta_c, i0, i1))
+    roller_spin = arr["qd"][sl].reshape(-1, z + 2, 3)[:, 1:z + 1, 2]
+    return {
+        "inputs": p.to_dict(),
+        "derived": d.to_dict(),
+        "stable_window_s": [float(t[i0]), float(t[i1])],
+        "stable_converged": window.converged,
+        "stable_criterion": window.criterion,
+        "stable_stage": window.stats.to_dict() if window.stats is not None else None,
+        "power_loss_W": power,
+        "power_loss_W_se": power_se,
+        "dissipated_power_W": diss,
+        "dissipated_power_W_se": diss_se,
+        "drive_power_W": float((acc[i1, 0] - acc[i0, 0]) / dt),
+        "drive_power_W_se": float(se[0]),
+        "energy_residual": audit["relative_residual"],
+        "energy_audit": audit,
+        "cage_speed_rad_s": w_c,
+        "cage_speed_rad_s_se": w_c_se,
+        "epicyclic_cage_speed_rad_s": w_epi,
+        "cage_slip": float(1.0 - w_c / w_epi) if w_epi else math.nan,
+        "cage_slip_se": float(w_c_se / abs(w_epi)) if w_epi else math.nan,
+        "roller_mean_spin_rad_s": float(np.mean(roller_spin)),
+        "inner_ring_speed_rad_s": [float(np.min(arr["qd"][:, 2])), float(np.max(arr["qd"][:, 2]))],
+        "roller_mean_force_N": {"inner": rec[:, :, bf.R_FN_IN].mean(axis=0).tolist(),
+                                "outer": rec[:, :, bf.R_FN_OUT].mean(axis=0).tolist()},
+        "pocket_wall_max_force_N": walls,
+        "cage_guide_mean_force_N": float(np.mean(np.hypot(arr["grec"][sl, bf.G_GUIDE_FR],
+                                                         arr["grec"][sl, bf.G_GUIDE_FT])
+                                                + arr["grec"][sl, bf.G_GUIDE_FC])),
+        "steps": int(steps),
+        "step_s": float(step),
+        "wall_s": float(wall),
+        "ms_per_step": float(1e3 * wall / max(steps, 1)),
+        "simulated_s": float(t[-1]),
+    }

@@ -1,0 +1,238 @@
+"""Steady-state output analysis of a recorded run: where the transient ends, and how well the
+stable-stage means are known.
+
+* End of the transient: MSER-5, the marginal standard error rule (White 1997) applied to
+  batch means of 5 observations (White, Cobb & Spratt 2000).  The truncation point d
+  minimises ``sum_{i>=d} (z_i - mean(z_d..))^2 / (k - d)^2`` over the first half of the k
+  batch means z; a minimiser at the half-way point means the run is too short to tell.
+* Standard error of a mean of correlated data: the larger of two estimates.  (a) Geyer's
+  (1992) initial monotone sequence estimator of the asymptotic variance
+  ``sigma^2_as = gamma_0 + 2 sum_{j>=1} gamma_j`` (gamma_j the autocovariance at lag j): the
+  sums ``Gamma_m = gamma_2m + gamma_2m+1`` are kept while positive and made non-increasing,
+  ``sigma^2_as = -gamma_0 + 2 sum_m Gamma_m``, SE = sqrt(sigma^2_as / n); the integrated
+  autocorrelation time is tau = sigma^2_as / gamma_0 (in observations).  (b) Non-overlapping
+  batch means over 20 batches (Law & Kelton 2000; Schmeiser 1982), which also see a slow
+  wander that Geyer's truncated sum misses.
+
+The observations are the exact means over each recording interval, (E(t_k+1) - E(t_k)) /
+(t_k+1 - t_k) for an energy accumulator E and (theta(t_k+1) - theta(t_k)) / (...) for the cage
+angle, so the mean of a window of observations is the exact window mean of the accumulators.
+docs/model.md §10.1 gives the reasons for these choices.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+MSER_BATCH = 5  # observations per batch of MSER-5 (White, Cobb & Spratt 2000)
+MIN_WINDOW = 0.1  # s; shortest stable stage accepted (docs/model.md §10.1: the slow drift after the start)
+N_BATCHES = 20  # batches of the batch-means estimate (10-30 recommended: Schmeiser 1982, Law & Kelton 2000)
+#: least number of effective (independent) observations, n / tau, in the stable stage for its
+#: standard error to count: Geyer's estimator is biased low when the window holds only a few
+#: correlation times.
+MIN_EFFECTIVE = 20.0
+DISSIPATION = slice(1, 6)  # accumulator columns of the dissipation per component (as in models.analysis.results)
+
+
+def batch_means(y: np.ndarray, size: int) -> np.ndarray:
+    """Means of consecutive non-overlapping batches of ``size`` observations (a remainder at the
+    end is dropped)."""
+    y = np.asarray(y, dtype=float)
+    k = len(y) // size
+    return y[:k * size].reshape(k, size).mean(axis=1)
+
+
+def mser_statistic(z: np.ndarray) -> np.ndarray:
+    """MSER statistic for every truncation point d = 0 .. k-1 of the series z:
+    ``sum_{i>=d} (z_i - zbar_d)^2 / (k - d)^2`` with zbar_d the mean of z[d:]."""
+    z = np.asarray(z, dtype=float)
+    k = len(z)
+    m = np.arange(k, 0, -1, dtype=float)  # k - d
+    s1 = np.cumsum(z[::-1])[::-1]
+    s2 = np.cumsum((z * z)[::-1])[::-1]
+    ss = np.maximum(s2 - s1 * s1 / m, 0.0)  # sum of squared deviations about the tail mean
+    return ss / (m * m)
+
+
+def mser_truncation(y: np.ndarray, batch: int = MSER_BATCH) -> tuple[int, bool]:
+    """MSER-``batch`` truncation point of the observations y: (index of the first observation
+    kept, True when the minimiser over the first half of the batches lies inside it, i.e. the
+    transient is seen to end; a minimiser at the half-way point means the run is too short).
+    Fewer than 4 batches: (0, False)."""
+    z = batch_means(y, batch)
+    k = len(z)
+    if k < 4:
+        return 0, False
+    half = k // 2
+    stat = mser_statistic(z)[:half + 1]  # searched over the first half only (the statistic of a short
+    d = int(np.argmin(stat))  # tail is dominated by its few last points)
+    return d * batch, d < half
+
+
+def autocovariance(x: np.ndarray) -> np.ndarray:
+    """Biased sample autocovariance gamma_j = (1/n) sum_i (x_i - xbar)(x_i+j - xbar), j = 0..n-1."""
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    d = x - x.mean()
+    f = np.fft.rfft(d, 2 * n)
+    return np.fft.irfft(f * np.conj(f), 2 * n)[:n] / n
+
+
+def mean_and_se(y: np.ndarray) -> tuple[float, float, float]:
+    """(mean, standard error, integrated autocorrelation time in observations) of the
+    observations y, by Geyer's (1992) initial monotone sequence estimator.  The error of a
+    constant series is 0 with tau = 1; fewer than 4 observations give NaN."""
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    if n < 4:
+        return (float(np.mean(y)) if n else math.nan), math.nan, math.nan
+    g = autocovariance(y)
+    if g[0] <= 0.0:
+        return float(np.mean(y)), 0.0, 1.0
+    m = n // 2
+    pairs = g[:2 * m:2] + g[1:2 * m:2]  # Gamma_m = gamma_2m + gamma_2m+1
+    stop = np.flatnonzero(pairs <= 0.0)
+    pairs = pairs[:stop[0]] if len(stop) else pairs  # initial positive sequence
+    pairs = np.minimum.accumulate(pairs)  # initial monotone sequence
+    var_as = max(-g[0] + 2.0 * float(np.sum(pairs)), g[0] / n)
+    return float(np.mean(y)), math.sqrt(var_as / n), var_as / g[0]
+
+
+def batch_means_se(y: np.ndarray, n_batches: int = N_BATCHES) -> float:
+    """Standard error of the mean of y by non-overlapping batch means: y is cut into
+    ``n_batches`` equal batches (a remainder at the start is dropped) and
+    SE = s.d.(batch means) / sqrt(n_batches).  NaN for fewer observations than 2 per batch."""
+    y = np.asarray(y, dtype=float)
+    size = len(y) // n_batches
+    if n_batches < 2 or size < 2:
+        return math.nan
+    z = batch_means(y[len(y) - size * n_batches:], size)
+    return float(np.std(z, ddof=1) / math.sqrt(n_batches))
+
+
+def guarded_se(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> tuple[float, float, float, bool]:
+    """(mean, standard error, tau in observations, bound used) of the observations y.
+
+    The standard error is the larger of Geyer's estimate (:func:`mean_and_se`) and the batch
+    means estimate with ``N_BATCHES`` batches (:func:`batch_means_se`): Geyer's sum stops at the
+    first non-positive pair of autocovariances and so misses a weak slow wander under large
+    fast fluctuations, which batches of a twentieth of the window see.  When y spans fewer than
+    ``min_effective`` autocorrelation times neither is trusted and the sample standard
+    deviation of y, an upper bound of the standard error of a stationary series
+    (Var(mean) <= Var(y_i)), is returned if larger."""
+    m, se, tau = mean_and_se(y)
+    bm = batch_means_se(y)
+    if math.isfinite(bm):
+        se = max(se, bm)
+    if math.isfinite(tau) and len(y) < min_effective * tau:
+        return m, max(se, float(np.std(y, ddof=1))), tau, True
+    return m, se, tau, False
+
+
+def interval_rates(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Exact mean rate of x over each recording interval, diff(x) / diff(t), per column."""
+    dt = np.diff(np.asarray(t, dtype=float))
+    dx = np.diff(np.asarray(x, dtype=float), axis=0)
+    return dx / (dt if dx.ndim == 1 else dt[:, None])
+
+
+@dataclass(frozen=True)
+class StableStats:
+    """Result of :func:`analyse`: the stable stage is samples i0..i1 (times t0..t1)."""
+
+    t0: float
+    t1: float
+    i0: int
+    i1: int
+    converged: bool
+    reason: str  # why not converged ("" when converged)
+    transient_end_seen: bool  # the MSER minimiser lies in the first half of the run
+    total_W: float
+    total_se_W: float
+    cage_rad_s: float
+    cage_se_rad_s: float
+    bound_used: tuple[bool, bool]  # (total, cage): the s.d. bound replaced Geyer's estimate
+    tau_total_s: float  # integrated autocorrelation times
+    tau_cage_s: float
+    tol: float
+
+    @property
+    def relative_se(self) -> dict[str, float]:
+        return {"dissipated_total": _rel(self.total_se_W, self.total_W),
+                "cage_speed": _rel(self.cage_se_rad_s, self.cage_rad_s)}
+
+    def to_dict(self) -> dict[str, object]:
+        return {"window_s": [self.t0, self.t1], "converged": self.converged, "reason": self.reason,
+                "transient_end_seen": self.transient_end_seen, "tol": self.tol,
+                "relative_se": self.relative_se,
+                "autocorrelation_time_s": {"dissipated_total": self.tau_total_s, "cage_speed": self.tau_cage_s},
+                "effective_samples": {"dissipated_total": _neff(self), "cage_speed": _neff(self, cage=True)},
+                "se_is_sd_bound": {"dissipated_total": self.bound_used[0], "cage_speed": self.bound_used[1]}}
+
+
+def _rel(se: float, mean: float) -> float:
+    return se / abs(mean) if mean else math.inf
+
+
+def _neff(s: StableStats, cage: bool = False) -> float:
+    tau = s.tau_cage_s if cage else s.tau_total_s
+    return float((s.t1 - s.t0) / tau) if tau and tau > 0 else math.nan
+
+
+CRITERION = ("MSER-5 truncation of the total dissipated power and the cage speed (White 1997); "
+             "stable stage = the rest of the run, at least {min_window} ms, accepted when the standard "
+             "errors of both means are at most {tol:.2%} of the means (the larger of Geyer's 1992 "
+             f"initial monotone sequence and {N_BATCHES} batch means; the sample s.d. where the window "
+             f"spans fewer than {MIN_EFFECTIVE:g} autocorrelation times)")
+
+
+def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
+            min_window: float = MIN_WINDOW, min_effective: float = MIN_EFFECTIVE) -> StableStats:
+    """Stable stage of a run from its sample times t (s), energy accumulators acc (J, columns as
+    contact_callbacks.bearing_forces.ACC_NAMES) and cage angle theta_c (rad).
+
+    The window starts at the later of the MSER-5 truncation points of the total dissipated
+    power and the cage speed and ends at the last sample.  Converged when both MSER minimisers
+    lie in the first half of the run, the window is at least ``min_window`` (s) long and both
+    standard errors (:func:`guarded_se` with ``min_effective``) are at most ``tol`` times their
+    means; otherwise ``reason`` says which condition failed."""
+    t = np.asarray(t, dtype=float)
+    n = len(t)
+    if n < 2 * MSER_BATCH + 1:
+        return StableStats(float(t[0]) if n else 0.0, float(t[-1]) if n else 0.0, 0, max(n - 1, 0), False,
+                           "too few samples", False, math.nan, math.nan, math.nan, math.nan, (False, False),
+                           math.nan, math.nan, tol)
+    acc = np.asarray(acc, dtype=float)
+    power = interval_rates(t, acc[:, DISSIPATION].sum(axis=1))
+    cage = interval_rates(t, np.asarray(theta_c, dtype=float))
+    d_p, seen_p = mser_truncation(power)
+    d_c, seen_c = mser_truncation(cage)
+    i0 = max(d_p, d_c)
+    i1 = n - 1
+    mp, sp, taup, bp = guarded_se(power[i0:], min_effective)
+    mc, sc, tauc, bc = guarded_se(cage[i0:], min_effective)
+    dt = float(np.mean(np.diff(t)))
+    t0, t1 = float(t[i0]), float(t[i1])
+    stats = dict(total_W=mp, total_se_W=sp, cage_rad_s=mc, cage_se_rad_s=sc, bound_used=(bp, bc),
+                 tau_total_s=float(taup * dt), tau_cage_s=float(tauc * dt), tol=tol)
+    reasons = []
+    if not (seen_p and seen_c):
+        reasons.append("the MSER truncation point lies in the second half of the run (transient not over)")
+    if t1 - t0 < min_window:
+        reasons.append(f"stable stage {1e3 * (t1 - t0):.1f} ms < {1e3 * min_window:g} ms")
+    for name, m, s in (("total dissipated power", mp, sp), ("cage speed", mc, sc)):
+        if not (math.isfinite(s) and _rel(s, m) <= tol):
+            reasons.append(f"SE of the {name} {_rel(s, m):.2%} of the mean > {tol:.2%}")
+    return StableStats(t0, t1, i0, i1, not reasons, "; ".join(reasons), bool(seen_p and seen_c), **stats)
+
+
+def window_standard_errors(t: np.ndarray, x: np.ndarray, i0: int, i1: int) -> np.ndarray:
+    """Standard error (:func:`guarded_se`) of the window mean rate of every column of x
+    (accumulated energies, J, or an angle, rad) over samples i0..i1, in the unit of x per second."""
+    rates = interval_rates(np.asarray(t)[i0:i1 + 1], np.asarray(x)[i0:i1 + 1])
+    if rates.ndim == 1:
+        return np.array(guarded_se(rates)[1])
+    return np.array([guarded_se(rates[:, k])[1] for k in range(rates.shape[1])])

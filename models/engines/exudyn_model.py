@@ -1,0 +1,331 @@
+"""The bearing as an Exudyn multibody system (docs/model.md §9).
+
+Bodies: inner ring, Z rollers and the cage are ``NodeRigidBody2D`` + ``ObjectRigidBody2D``
+(the planar constraint of "rigid bodies with planar joints" is built into the
+planar node: x, y and the rotation about z are its only coordinates).  The outer ring is
+ground.  One ``ObjectGenericODE2`` over all nodes carries the contact forces: its force
+user function (:mod:`contact_callbacks.bearing_forces`) evaluates every contact in one
+compiled call.  Its mass matrix is zero on the bodies' coordinates (their mass is in the
+rigid bodies) and unity on an extra ``NodeGenericODE2`` whose accelerations are the
+powers, so its velocities integrate drive work and dissipation with the same RK4 stages.
+
+The inner ring's speed is prescribed by the drive torque that cancels all other moments
+on it (computed in the callback), so its angular acceleration is exactly zero; this is the
+explicit form of the velocity constraint that Exudyn's explicit solvers would drop.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+from vpocket_crb.contact_callbacks import bearing_forces as bf
+from vpocket_crb.models.engines.kernel_checks import check_force_buffers
+from vpocket_crb.models.engines.progress import STOPPED_EARLY, finish_bar, simulation_bar
+from vpocket_crb.models.engines.recording import Recording, failure_message, failure_time
+from vpocket_crb.models.errors import DivergenceError
+from vpocket_crb.models.params import defaults
+from vpocket_crb.models.params.derived import Derived, derive
+from vpocket_crb.models.params.kernel_parameters import pack_parameters
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.start.initial_state import quasi_static_state
+
+# the compiled forms a case of this engine calls: the force callback and, for recording, the kernel itself
+_CASE_KERNELS = (bf.callback_forces, bf.bearing_forces)
+
+
+def kernels_cached() -> bool:
+    """True when numba's on-disk cache holds a current compiled form of every kernel a case calls.
+
+    Reads numba's cache index (a private interface of numba's ``FunctionCache``); where that
+    interface is missing, answers True, so that nothing extra is started.
+    """
+    try:
+        return all(bool(k._cache._cache_file._load_index()) for k in _CASE_KERNELS)
+    except (AttributeError, OSError):  # another numba: nothing extra
+        return True
+
+
+def compile_kernels() -> None:
+    """Compile this engine's kernels into numba's on-disk cache (or load them from it): builds the
+    default bearing, whose construction calls both compiled forms once."""
+    ExudynBearing(BearingParams(), sensors=False)
+
+
+def start_kernel_compile() -> subprocess.Popen | None:
+    """On a first run (an empty numba cache), compile this engine's kernels in a second process.
+
+    A balanced start compiles and runs the ODE twin's kernel first; meanwhile a second process,
+    on the second core, compiles the Exudyn kernel into numba's on-disk cache, from which the case
+    then loads it (numba writes its cache files atomically). On a warm cache nothing is started.
+
+    Returns
+    -------
+    subprocess.Popen or None
+        The compiling process (wait for it before building a model), or None.
+    """
+    if kernels_cached():
+        return None
+    return subprocess.Popen([sys.executable, "-c", f"import {__name__} as m; m.compile_kernels()"],
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+
+class ExudynBearing:
+    """Build and run the Exudyn model of one bearing at one operating point.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing and its operating point (SI).
+    step : float
+        Fixed RK44 step / s.
+    record_period : float
+        Recording period / s (rounded to a whole number of steps).
+    speed_fraction : float
+        Without ``q0``/``v0``: roller and cage speeds as a fraction / - of the epicyclic ones in the
+        quasi-static initial state.
+    q0, v0 : ndarray, optional
+        Initial coordinates / (m, rad) and velocities / (m/s, rad/s), ``[x, y, phi]`` per node
+        (inner ring, rollers, cage), e.g. from :func:`vpocket_crb.models.run.steady_start.balanced_start`.
+    sensors : bool
+        Add Exudyn node sensors of the angular velocities of the inner ring, the cage and roller 1.
+    penetration_limit : float
+        Interference / m above which :meth:`run` stops with a DivergenceError.
+
+    Attributes
+    ----------
+    derived : Derived
+        Quantities derived from ``params``.
+    recording : Recording
+        The recorded time series after :meth:`run`.
+    steps_done : int
+        Steps integrated so far.
+    """
+
+    def __init__(self, params: BearingParams, step: float = defaults.STEP,
+                 record_period: float = defaults.MODEL_RECORD_PERIOD,
+                 speed_fraction: float = 1.0, q0: np.ndarray | None = None,
+                 v0: np.ndarray | None = None, sensors: bool = True,
+                 penetration_limit: float = defaults.PENETRATION_LIMIT) -> None:
+        if not (step > 0 and math.isfinite(step)):
+            raise ValueError(f"step must be > 0, got {step!r}")
+        self.params = params
+        self.derived: Derived = derive(params)
+        self.step = step
+        self.record_every = max(1, int(round(record_period / step)))
+        self.z = params.geometry.n_rollers
+        self.n_nodes = self.z + 2
+        self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag = bf.make_workspace(
+            pack_parameters(params, self.derived, penetration_limit), self.z)
+        if q0 is None or v0 is None:
+            q0, v0, _ = quasi_static_state(params, self.derived, speed_fraction)
+        self.q0 = np.asarray(q0, float)
+        self.v0 = np.asarray(v0, float)
+        self.recording = Recording()
+        self.steps_done = 0
+        self.sensor_numbers: dict[str, int] = {}
+        self._build(sensors)
+
+    # ------------------------------------------------------------------ build
+    def _add_bodies(self) -> Any:
+        """A new system with the inner ring, the rollers and the cage as planar rigid bodies
+        (``self.nodes``); returns the system."""
+        d = self.derived
+        self.SC = exu.SystemContainer()
+        mbs = self.SC.AddSystem()
+        self.mbs = mbs
+        masses = [(d.inner_ring_mass_kg, d.inner_ring_inertia_kg_m2)]
+        masses += [(d.roller_mass_kg, d.roller_inertia_kg_m2)] * self.z
+        masses += [(d.cage_mass_kg, d.cage_inertia_kg_m2)]
+        self.nodes = []
+        for i, (m, inertia) in enumerate(masses):
+            k = 3 * i
+            node = mbs.AddNode(eii.NodeRigidBody2D(
+                referenceCoordinates=[0.0, 0.0, 0.0],
+                initialCoordinates=list(self.q0[k:k + 3]),
+                initialVelocities=list(self.v0[k:k + 3])))
+            mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=m, inertia=inertia))
+            self.nodes.append(node)
+        return mbs
+
+    def _add_accumulators(self, mbs: Any) -> tuple[int, Any]:
+        """The energy-accumulator node and the generic object's mass matrix: zero on the bodies (their
+        mass is in ObjectRigidBody2D), unity on the accumulators, so their accelerations are powers."""
+        acc_node = mbs.AddNode(eii.NodeGenericODE2(
+            referenceCoordinates=[0.0] * bf.N_ACC, initialCoordinates=[0.0] * bf.N_ACC,
+            initialCoordinates_t=[0.0] * bf.N_ACC, numberOfODE2Coordinates=bf.N_ACC))
+        nb = 3 * self.n_nodes
+        n_q = nb + bf.N_ACC
+        mass = exu.MatrixContainer()
+        mass.SetWithSparseMatrix(np.array([[nb + k, nb + k, 1.0] for k in range(bf.N_ACC)]),
+                                 numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
+        return acc_node, mass
+
+    def _build(self, sensors: bool) -> None:
+        mbs = self._add_bodies()
+        self.acc_node, mass = self._add_accumulators(mbs)
+        kernel = bf.evaluate_forces
+        callback_kernel = bf.callback_forces
+        ws, par, F, rec, grec, flag = self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag
+        nb = 3 * self.n_nodes
+        recording = self.recording
+        # RK44 calls the user function exactly 4 times per step (t, t+h/2, t+h/2, t+h), the
+        # first with the accepted state of the step start: that call also records, so the
+        # recording costs no extra crossing into Python.
+        calls = self._calls = {"n": 0, "step0": 0, "last": -1}
+        record_every = self.record_every
+        # Exudyn hands q and q_t over as Python lists and converts a returned ndarray element by
+        # element: packing a list into bytes (read as an array inside the kernel) and unpacking F
+        # into a tuple are the cheapest crossings measured (docs/model.md §10.1)
+        fromiter = np.fromiter
+        f64 = np.float64
+        n_q = nb + bf.N_ACC
+        layout = struct.Struct(f"{n_q}d")
+        pack = layout.pack
+        unpack = layout.unpack_from
+
+        def force_callback(mbs_, t, item_number, q, q_t):  # noqa: ARG001 - Exudyn's signature
+            c = calls["n"]
+            calls["n"] = c + 1
+            if c & 3 == 0:
+                n = calls["step0"] + (c >> 2)
+                if n % record_every == 0 and n > calls["last"]:
+                    calls["last"] = n
+                    qa = fromiter(q, f64, n_q)
+                    qda = fromiter(q_t, f64, n_q)
+                    rec[:] = 0.0  # the arc pocket writes walls a and c only
+                    kernel(t, qa, qda, par, F, rec, grec, flag, True)
+                    recording.append(t, qa[:nb], qda[:nb], qda[nb:], rec, grec)
+                    return unpack(F)
+            callback_kernel(t, pack(*q), pack(*q_t), ws, False)
+            return unpack(F)
+
+        self._force_callback = force_callback
+        mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=self.nodes + [self.acc_node], massMatrix=mass,
+                                            forceUserFunction=force_callback))
+        if sensors:
+            ovt = exu.OutputVariableType
+            for name, node in (("inner_ring", self.nodes[0]), ("cage", self.nodes[-1])):
+                self.sensor_numbers[f"{name}_angular_velocity"] = mbs.AddSensor(eii.SensorNode(
+                    nodeNumber=node, storeInternal=True, writeToFile=False,
+                    outputVariableType=ovt.AngularVelocity))
+            self.sensor_numbers["roller1_angular_velocity"] = mbs.AddSensor(eii.SensorNode(
+                nodeNumber=self.nodes[1], storeInternal=True, writeToFile=False,
+                outputVariableType=ovt.AngularVelocity))
+        mbs.Assemble()
+        # warm-up call (compiles the kernel once, from numba's cache when present)
+        self.F[:] = 0.0
+        q_w, qd_w = np.concatenate([self.q0, np.zeros(bf.N_ACC)]), np.concatenate([self.v0, np.zeros(bf.N_ACC)])
+        check_force_buffers(q_w, qd_w, par, F, rec, grec, flag)  # the callback's arrays have these lengths
+        kernel(0.0, q_w, qd_w, par, F, rec, grec, flag, True)
+        callback_kernel(0.0, pack(*self.q0, *[0.0] * bf.N_ACC), pack(*self.v0, *[0.0] * bf.N_ACC), ws, False)
+        self.flag[:] = 0.0
+
+    # ------------------------------------------------------------------ run
+    def evaluate(self, q: np.ndarray, qd: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Forces, per-roller and global records for a state (full q incl. accumulators)."""
+        F = np.zeros_like(self.F)
+        rec = np.zeros_like(self.rec_buf)
+        grec = np.zeros_like(self.grec_buf)
+        flag = np.zeros(4)
+        q, qd = np.asarray(q, float), np.asarray(qd, float)
+        check_force_buffers(q, qd, self.par, F, rec, grec, flag)
+        bf.evaluate_forces(t, q, qd, self.par, F, rec, grec, flag, True)
+        return F, rec, grec
+
+    def _record(self, t: float, q: np.ndarray, qd: np.ndarray) -> None:
+        F = np.zeros_like(self.F)
+        rec = np.zeros_like(self.rec_buf)
+        grec = np.zeros_like(self.grec_buf)
+        flag = np.zeros(4)
+        check_force_buffers(q, qd, self.par, F, rec, grec, flag)
+        bf.evaluate_forces(t, q, qd, self.par, F, rec, grec, flag, True)
+        nb = 3 * self.n_nodes
+        self.recording.append(t, q[:nb], qd[:nb], qd[nb:], rec, grec)
+
+    def _failure(self) -> str | None:
+        return failure_message(self.flag, self.z, self.par[bf.P_PEN_LIMIT])
+
+    def _truncate_after_failure(self) -> None:
+        """Drop records taken after the first non-finite state or the first over-limit contact."""
+        self.recording.truncate_after(failure_time(self.flag))
+
+    def run(self, t_end: float, stop: Callable[[ExudynBearing], bool] | None = None,
+            check_every: float = defaults.CHECK_EVERY, progress: bool = False) -> float:
+        """Integrate with RK4 at the fixed step from the current time to t_end (or until
+        ``stop`` returns True at a check).  Returns the wall time.  Raises DivergenceError
+        (recording kept up to the failure).
+
+        Exudyn integrates chunks of ``check_every`` simulated seconds; between chunks the
+        state is handed on as the next chunk's initial state, and divergence, progress and
+        ``stop`` are checked, so no Python runs per step besides the force callback."""
+        mbs = self.mbs
+        sysdata = mbs.systemData
+        s = exu.SimulationSettings()
+        h = self.step
+        n_total = int(round(t_end / h))
+        chunk = max(1, int(round(check_every / h)))
+        s.timeIntegration.verboseMode = 0
+        s.timeIntegration.explicit.computeEndOfStepAccelerations = False
+        # the system mass matrix is block diagonal (rigid bodies, unit accumulator block): sparse LU,
+        # not the dense 94 x 94 factorisation (same solution up to rounding)
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        s.solution.file.write = False
+        s.solution.sensors.writePeriod = self.record_every * h
+        s.show.statistics = False
+        s.show.computationTime = False
+        t_wall0 = time.perf_counter()
+        bar = simulation_bar(n_total * h, progress, self.steps_done * h)
+        failure = None
+        while self.steps_done < n_total:
+            n = min(chunk, n_total - self.steps_done)
+            t0 = self.steps_done * h
+            if self.steps_done > 0:  # continue from the current state
+                state = sysdata.GetSystemState(configuration=exu.ConfigurationType.Current)
+                sysdata.SetSystemState(systemStateList=state, configuration=exu.ConfigurationType.Initial)
+                # stored sensor data and sensor files continue over the chunks (sensor_data drops the
+                # row each chunk repeats at its start)
+                s.solution.sensors.append = True
+                s.solution.sensors.writeHeader = False
+            s.timeIntegration.startTime = t0
+            s.timeIntegration.endTime = t0 + n * h
+            s.timeIntegration.numberOfSteps = n
+            self._calls["n"] = 0
+            self._calls["step0"] = self.steps_done
+            mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.RK44)
+            self.steps_done += n
+            t = self.steps_done * h
+            q = np.asarray(sysdata.GetODE2Coordinates(configuration=exu.ConfigurationType.Current))
+            qd = np.asarray(sysdata.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Current))
+            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+                failure = f"state is not finite (NaN/inf) by t = {t:.6g} s"
+            failure = self._failure() or failure
+            if failure:
+                self._truncate_after_failure()
+                break
+            if self.steps_done % self.record_every == 0 and self._calls["last"] < self.steps_done:
+                self._calls["last"] = self.steps_done
+                self._record(t, q, qd)
+            bar.update(t * 1e3 - bar.n)
+            if stop is not None and stop(self):
+                finish_bar(bar, STOPPED_EARLY)
+                break
+        wall = time.perf_counter() - t_wall0
+        bar.close()
+        if failure:
+            raise DivergenceError(failure)
+        return wall
+
+    def sensor_data(self, name: str) -> np.ndarray:
+        """A sensor's rows [t, values...] over all chunks run so far."""
+        from vpocket_crb.models.engines.sensors import drop_repeated_rows
+        return drop_repeated_rows(self.mbs.GetSensorStoredData(self.sensor_numbers[name]))

@@ -1,0 +1,216 @@
+"""Temperatures over speed, load and oil flow, optimised V pocket against the arc pocket (docs/thermal.md).
+
+Every case is a coupled run (models.thermal.coupling.run_thermal_case) with the ODE engine; rows
+are appended to one CSV as they finish, and a rerun skips the cases the CSV already holds.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import sys
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.thermal.coupling import run_thermal_case
+from vpocket_crb.models.thermal.network import NODES, OilSupply
+
+POCKETS = {"v": {"pocket__shape": "v", "pocket__alpha_deg": 40.0, "pocket__beta_deg": 50.0},
+           "arc": {"pocket__shape": "arc"}}
+SPEEDS_RPM = (12000.0, 18000.0, 24000.0)
+LOADS_N = (100.0, 500.0, 900.0)
+OIL_FLOWS_L_MIN = (0.5, 1.0, 2.0, 4.0)
+DEFAULT_SPEED, DEFAULT_LOAD, DEFAULT_FLOW = 24000.0, 100.0, 1.0
+COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
+KEY = ("pocket", "speed_rpm", "load_N", "oil_flow_l_min")
+COLUMNS = (["pocket", "speed_rpm", "load_N", "oil_flow_l_min"] + [f"T_{n}_C" for n in NODES]
+           + ["film_temperature_C", "viscosity_Pa_s", "power_W"] + [f"power_{c}_W" for c in COMPONENTS]
+           + ["power_at_inlet_viscosity_W", "iterations", "converged", "balance_residual", "cage_slip",
+              "wall_s"])
+
+
+@dataclass(frozen=True)
+class Case:
+    pocket: str
+    speed_rpm: float
+    load_N: float
+    oil_flow_l_min: float
+
+    @property
+    def key(self) -> tuple[str, str, str, str]:
+        return (self.pocket, f"{self.speed_rpm:g}", f"{self.load_N:g}", f"{self.oil_flow_l_min:g}")
+
+
+def cases(sweeps: Iterable[str]) -> list[Case]:
+    """The cases of the sweeps, each once (the default point belongs to all three): speed and load
+    for both pockets at the default oil flow, oil flow for the V pocket at the default point."""
+    out: list[Case] = []
+    for sweep in sweeps:
+        if sweep == "speed":
+            new = [Case(pk, n, DEFAULT_LOAD, DEFAULT_FLOW) for pk in POCKETS for n in SPEEDS_RPM]
+        elif sweep == "load":
+            new = [Case(pk, DEFAULT_SPEED, w, DEFAULT_FLOW) for pk in POCKETS for w in LOADS_N]
+        elif sweep == "oil":
+            new = [Case("v", DEFAULT_SPEED, DEFAULT_LOAD, q) for q in OIL_FLOWS_L_MIN]
+        else:
+            raise ValueError(f"unknown sweep {sweep!r}; known: speed, load, oil")
+        out += [c for c in new if c not in out]
+    return out
+
+
+def sweep_rows(rows: list[dict[str, str]], sweep: str) -> list[dict[str, str]]:
+    """The rows that belong to a sweep (the others held at the default point)."""
+    def at(r: dict[str, str], col: str, value: float) -> bool:
+        return float(r[col]) == value
+    if sweep == "speed":
+        return [r for r in rows if at(r, "load_N", DEFAULT_LOAD) and at(r, "oil_flow_l_min", DEFAULT_FLOW)]
+    if sweep == "load":
+        return [r for r in rows if at(r, "speed_rpm", DEFAULT_SPEED) and at(r, "oil_flow_l_min", DEFAULT_FLOW)]
+    return [r for r in rows
+            if r["pocket"] == "v" and at(r, "speed_rpm", DEFAULT_SPEED) and at(r, "load_N", DEFAULT_LOAD)]
+
+
+def run_one(case: Case, base: BearingParams, run: dict[str, Any]) -> dict[str, Any]:
+    p = base.replace(operating__inner_speed_rpm=case.speed_rpm, operating__radial_load=case.load_N,
+                     **POCKETS[case.pocket])
+    t0 = time.perf_counter()
+    s, _, _, res = run_thermal_case(p, supply=OilSupply(flow_l_min=case.oil_flow_l_min), **run)
+    row: dict[str, Any] = dict(zip(KEY, case.key, strict=True))
+    row.update({f"T_{n}_C": f"{s['temperatures_C'][n]:.3f}" for n in NODES})
+    diss = s["dissipated_power_W"]
+    row.update({"film_temperature_C": f"{s['viscosity']['film_temperature_C']:.3f}",
+                "viscosity_Pa_s": f"{s['viscosity']['viscosity_Pa_s']:.6g}", "power_W": f"{diss['total']:.2f}",
+                "power_at_inlet_viscosity_W": f"{res.iterations[0]['dissipated_power_W']:.2f}",
+                "iterations": s["thermal_iterations"], "converged": s["thermal_converged"],
+                "balance_residual": f"{s['thermal_balance_residual']:.2e}", "cage_slip": f"{s['cage_slip']:.4f}",
+                "wall_s": f"{time.perf_counter() - t0:.1f}"})
+    row.update({f"power_{c}_W": f"{diss[c]:.2f}" for c in COMPONENTS})
+    return row
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    if not path.is_file():
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _write_rows(path: Path, rows: list[dict[str, Any]]) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, path)
+
+
+def run_study(csv_path: Path, sweeps: Iterable[str], base: BearingParams, run: dict[str, Any],
+              progress: bool = True) -> list[dict[str, str]]:
+    """Run the cases not yet in ``csv_path`` and append their rows (rewritten atomically per case)."""
+    rows = read_rows(csv_path)
+    done = {tuple(r[c] for c in KEY) for r in rows}
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    for case in cases(sweeps):
+        if case.key in done:
+            continue
+        row = run_one(case, base, run)
+        rows.append(row)
+        _write_rows(csv_path, rows)
+        if progress:
+            sys.stderr.write(f"{case}: T_inner {row['T_inner_ring_C']} degC, oil {row['T_oil_C']} degC, "
+                             f"{row['power_W']} W, {row['iterations']} iterations, {row['wall_s']} s\n")
+    return read_rows(csv_path)
+
+
+CASE_KEYS = ("temperatures_C", "heat_flow_W", "heat_sources_W", "thermal_conductance_W_K", "thermal_balance_residual",
+             "thermal_iterations", "thermal_converged", "thermal_history", "thermal_cost_ratio", "viscosity",
+             "oil_supply", "warm_up_time_to_95pct_s", "dissipated_power_W", "cage_slip", "engine")
+
+
+def record_case(run_folder: Path, json_out: Path, figures: Path) -> None:
+    """Keep the thermal part of one case's summary.json (``json_out``) and, if the run drew them, its
+    two thermal figures (copied into ``figures`` as <json name>_network.png, <json name>_warmup.png)."""
+    import json
+    import shutil
+
+    s = json.loads((run_folder / "summary.json").read_text())
+    json_out.parent.mkdir(parents=True, exist_ok=True)
+    json_out.write_text(json.dumps({k: s[k] for k in CASE_KEYS}, indent=1) + "\n")
+    for name in ("network", "warmup"):
+        src = run_folder / f"thermal_{name}.png"
+        if src.is_file():
+            figures.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, figures / f"{json_out.stem}_{name}.png")
+
+
+def markdown_table(rows: list[dict[str, str]]) -> str:
+    """The CSV as the table of docs/thermal.md (temperatures in degC, powers in W)."""
+    head = ("| pocket | r/min | N | L/min | inner ring | rollers | cage | outer ring | oil | housing | film "
+            "| eta / mPa s | power | power at 40 °C | iterations |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in sorted(rows, key=lambda r: (r["pocket"], float(r["oil_flow_l_min"]), float(r["load_N"]),
+                                         float(r["speed_rpm"]))):
+        lines.append("| " + " | ".join([
+            "V 40/50" if r["pocket"] == "v" else "arc", f"{float(r['speed_rpm']):.0f}", f"{float(r['load_N']):.0f}",
+            f"{float(r['oil_flow_l_min']):g}"] + [f"{float(r[f'T_{n}_C']):.1f}" for n in
+                                                  ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing")]
+            + [f"{float(r['film_temperature_C']):.1f}", f"{1e3 * float(r['viscosity_Pa_s']):.1f}",
+               f"{float(r['power_W']):.0f}", f"{float(r['power_at_inlet_viscosity_W']):.0f}",
+               f"{r['iterations']}{'' if r['converged'] == 'True' else ' (not converged)'}"]) + " |")
+    return "\n".join(lines)
+
+
+def study_figures(rows: list[dict[str, str]], folder: Path) -> list[Path]:
+    """One figure per sweep: node temperatures of the V and the arc pocket over the swept variable, and
+    the dissipated power, coupled and at the inlet viscosity; a case whose iteration did not converge is
+    drawn hollow."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    x_of = {"speed": ("speed_rpm", "inner ring speed / (r/min)"), "load": ("load_N", "radial load / N"),
+            "oil": ("oil_flow_l_min", "oil flow / (L/min)")}
+    shown = ("inner_ring", "rollers", "cage", "outer_ring", "oil")
+    written = []
+    for sweep, (col, label) in x_of.items():
+        sub = sweep_rows(rows, sweep)
+        if not sub:
+            continue
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.3))
+        for pocket, style in (("v", "-o"), ("arc", "--s")):
+            pr = sorted((r for r in sub if r["pocket"] == pocket), key=lambda r: float(r[col]))
+            if not pr:
+                continue
+            x = [float(r[col]) for r in pr]
+            for k, n in enumerate(shown):
+                ax.plot(x, [float(r[f"T_{n}_C"]) for r in pr], style, color=f"C{k}", ms=4,
+                        label=f"{n} ({'V 40/50' if pocket == 'v' else 'arc'})")
+            ax2.plot(x, [float(r["power_W"]) for r in pr], style, color="k", ms=4,
+                     label=f"coupled ({'V 40/50' if pocket == 'v' else 'arc'})")
+            for xi, r in zip(x, pr, strict=True):  # not converged within the iteration bound: hollow
+                if r["converged"] != "True":
+                    for n in shown:
+                        ax.plot([xi], [float(r[f"T_{n}_C"])], style[-1], mfc="white", mec="k", ms=7)
+                    ax2.plot([xi], [float(r["power_W"])], style[-1], mfc="white", mec="k", ms=7)
+            ax2.plot(x, [float(r["power_at_inlet_viscosity_W"]) for r in pr], style, color="grey", ms=4,
+                     label=f"at the inlet viscosity ({'V' if pocket == 'v' else 'arc'})")
+        ax.set_xlabel(label)
+        ax.set_ylabel("steady temperature / °C")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6.5, ncol=2)
+        ax2.set_xlabel(label)
+        ax2.set_ylabel("dissipated power / W")
+        ax2.grid(alpha=0.3)
+        ax2.legend(fontsize=7)
+        fig.suptitle(f"thermal study over {sweep} (ODE engine, coupled viscosity)", fontsize=10)
+        fig.tight_layout()
+        path = folder / f"thermal_{sweep}.png"
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        written.append(path)
+    return written

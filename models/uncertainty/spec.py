@@ -1,0 +1,321 @@
+"""The uncertainty specification and the sampling-based sensitivity and band analyses built on it.
+
+The specification (``models/uncertainty/spec.toml``, shipped with the package) lists every parameter that the
+paper does not state or whose value the project chose, with a range, a distribution and the source of
+the range.  Samplers work on the unit hypercube; :func:`to_physical` maps a unit sample through each
+parameter's inverse distribution function, and :func:`overrides_for` turns one physical sample into the
+``BearingParams().replace(**overrides)`` keys that the study runner (:mod:`vpocket_crb.models.studies.study`)
+takes.  So every sample is an ordinary case of a study: parallel, resumable, on a Dask cluster if asked.
+
+Methods (SALib, Herman & Usher 2017, J. Open Source Softw. 2(9) 97):
+
+* Morris elementary effects (Morris 1991, Technometrics 33(2) 161; mu* of Campolongo, Cariboni &
+  Saltelli 2007, Environ. Model. Softw. 22 1509) screen all parameters at (k + 1) r runs;
+* RBD-FAST first-order indices (Tarantola, Gatelli & Mara 2006, Reliab. Eng. Syst. Saf. 91 717; bias
+  correction of Tissot & Prieur 2012) estimate the share of the output variance each parameter explains
+  from one Latin hypercube sample of any size, the same sample that gives the 5-95 % bands.
+
+>>> spec = load_spec()
+>>> [p.name for p in spec][:3]
+['traction_scale', 'traction_decay', 'pocket_film_fill']
+>>> p = next(q for q in spec if q.name == "oil_volume_fraction")
+>>> round(float(p.from_unit(0.5)), 6)  # log-uniform on [0.002, 0.05]: the geometric mean
+0.01
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
+
+SPEC_PATH = Path(__file__).with_name("uncertainty.toml")
+KINDS = ("value", "scale")
+DISTRIBUTIONS = ("uniform", "loguniform")
+
+#: Operating points of the sensitivity study: (inner speed / (r/min), radial load / N).
+OPERATING_POINTS: dict[str, tuple[float, float]] = {
+    "24000rpm_100N": (24000.0, 100.0),
+    "24000rpm_900N": (24000.0, 900.0),
+    "12000rpm_100N": (12000.0, 100.0),
+}
+#: Study-row columns analysed: cage slip, pocket loss (eq. 14 and dissipated), inner-raceway loss (eq. 15
+#: and dissipated) and total loss (eq. 18 and dissipated).
+OUTPUTS: tuple[str, ...] = (
+    "cage_slip", "pocket_power_W", "dissipated_pocket_W", "raceway_inner_power_W",
+    "dissipated_raceway_inner_W", "total_power_W", "dissipated_total_W",
+)
+BAND_PERCENTILES: tuple[float, float, float] = (5.0, 50.0, 95.0)
+#: Columns of a sensitivity CSV.
+SENSITIVITY_FIELDS: tuple[str, ...] = ("point", "output", "parameter", "method", "index", "value", "conf",
+                                       "low", "high", "n_runs")
+
+
+@dataclass(frozen=True)
+class UncertainParameter:
+    """One uncertain parameter of the specification.
+
+    Attributes
+    ----------
+    name : str
+        Short name used in CSVs and figures.
+    targets : tuple of str
+        Parameter fields it sets, ``"group.field"``.
+    kind : str
+        ``"value"``: the sample is the field's value (SI); ``"scale"``: it multiplies each target's nominal.
+    low, high : float
+        Range of the sample (SI for ``"value"``, dimensionless for ``"scale"``).
+    distribution : str
+        ``"uniform"`` or ``"loguniform"``.
+    nominal : float
+        The project's default (1 for a scale).
+    unit : str
+        Unit of the sample.
+    source : str
+        Where the range comes from.
+    """
+
+    name: str
+    targets: tuple[str, ...]
+    kind: str
+    low: float
+    high: float
+    distribution: str
+    nominal: float
+    unit: str
+    source: str
+
+    def from_unit(self, u: np.ndarray | float) -> np.ndarray:
+        """Inverse distribution function: unit-interval coordinate(s) ``u`` -> sample value(s)."""
+        u = np.asarray(u, dtype=float)
+        if self.distribution == "uniform":
+            return self.low + u * (self.high - self.low)
+        return self.low * (self.high / self.low) ** u
+
+    def to_unit(self, x: np.ndarray | float) -> np.ndarray:
+        """Distribution function: sample value(s) -> unit-interval coordinate(s)."""
+        x = np.asarray(x, dtype=float)
+        if self.distribution == "uniform":
+            return (x - self.low) / (self.high - self.low)
+        return np.log(x / self.low) / math.log(self.high / self.low)
+
+
+def _field_value(params: BearingParams, target: str) -> Any:
+    group, name = target.split(".", 1)
+    return getattr(getattr(params, group), name)
+
+
+def load_spec(path: str | Path | None = None) -> tuple[UncertainParameter, ...]:
+    """Read and check the uncertainty specification.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A TOML file of ``[[parameter]]`` tables; the shipped ``models/uncertainty/spec.toml`` by default.
+
+    Returns
+    -------
+    tuple of UncertainParameter
+
+    Raises
+    ------
+    ParameterError
+        A malformed entry (unknown target, range not containing the nominal, value nominal that differs
+        from the parameter set's default, unknown kind or distribution, duplicate name).
+    """
+    path = SPEC_PATH if path is None else Path(path)
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise ParameterError(f"uncertainty specification {path}: {exc}") from exc
+    entries = data.get("parameter")
+    if not isinstance(entries, list) or not entries:
+        raise ParameterError(f"uncertainty specification {path}: no [[parameter]] tables")
+    defaults = BearingParams()
+    out: list[UncertainParameter] = []
+    for i, e in enumerate(entries):
+        where = f"{path} [[parameter]] #{i + 1}"
+        try:
+            p = UncertainParameter(
+                name=str(e["name"]), targets=tuple(str(t) for t in e["targets"]), kind=str(e["kind"]),
+                low=float(e["low"]), high=float(e["high"]), distribution=str(e["distribution"]),
+                nominal=float(e["nominal"]), unit=str(e["unit"]), source=" ".join(str(e["source"]).split()))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ParameterError(f"{where}: missing or malformed field ({exc})") from exc
+        where = f"{where} ({p.name})"
+        if p.kind not in KINDS:
+            raise ParameterError(f"{where}: kind must be one of {KINDS}, got {p.kind!r}")
+        if p.distribution not in DISTRIBUTIONS:
+            raise ParameterError(f"{where}: distribution must be one of {DISTRIBUTIONS}, got {p.distribution!r}")
+        if not (math.isfinite(p.low) and math.isfinite(p.high) and p.low < p.high):
+            raise ParameterError(f"{where}: need finite low < high, got [{p.low}, {p.high}]")
+        if p.distribution == "loguniform" and p.low <= 0:
+            raise ParameterError(f"{where}: a log-uniform range must be positive")
+        if not p.low <= p.nominal <= p.high:
+            raise ParameterError(f"{where}: nominal {p.nominal} outside [{p.low}, {p.high}]")
+        if not p.targets:
+            raise ParameterError(f"{where}: no targets")
+        for t in p.targets:
+            try:
+                v = _field_value(defaults, t)
+            except (AttributeError, ValueError):
+                raise ParameterError(f"{where}: unknown target {t!r} (use 'group.field')") from None
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise ParameterError(f"{where}: target {t!r} is not a number")
+            if p.kind == "value" and not math.isclose(float(v), p.nominal, rel_tol=1e-12, abs_tol=1e-15):
+                raise ParameterError(f"{where}: nominal {p.nominal} differs from the default {t} = {v}")
+        if p.kind == "scale" and p.nominal != 1.0:
+            raise ParameterError(f"{where}: the nominal of a scale is 1")
+        if any(q.name == p.name for q in out):
+            raise ParameterError(f"{where}: duplicate name")
+        out.append(p)
+    return tuple(out)
+
+
+def salib_problem(spec: Sequence[UncertainParameter]) -> dict[str, Any]:
+    """The SALib problem on the unit hypercube (samples are mapped by :func:`to_physical`)."""
+    return {"num_vars": len(spec), "names": [p.name for p in spec], "bounds": [[0.0, 1.0]] * len(spec)}
+
+
+def to_physical(spec: Sequence[UncertainParameter], unit_samples: np.ndarray) -> np.ndarray:
+    """Map an (n, k) unit-hypercube sample to parameter values (column j by parameter j's distribution)."""
+    u = np.atleast_2d(np.asarray(unit_samples, dtype=float))
+    if u.shape[1] != len(spec):
+        raise ValueError(f"sample has {u.shape[1]} columns, the specification {len(spec)} parameters")
+    if np.any((u < 0.0) | (u > 1.0)):
+        raise ValueError("unit samples must lie in [0, 1]")
+    return np.column_stack([p.from_unit(u[:, j]) for j, p in enumerate(spec)])
+
+
+def overrides_for(spec: Sequence[UncertainParameter], values: Sequence[float],
+                  base: BearingParams | None = None) -> dict[str, float]:
+    """``BearingParams.replace`` keys (``group__field``) of one physical sample.
+
+    A ``"scale"`` parameter multiplies the value each target has in ``base`` (the defaults if omitted).
+    """
+    base = BearingParams() if base is None else base
+    out: dict[str, float] = {}
+    for p, v in zip(spec, values, strict=True):
+        for t in p.targets:
+            value = float(v) * float(_field_value(base, t)) if p.kind == "scale" else float(v)
+            out[t.replace(".", "__")] = value
+    return out
+
+
+def nominal_unit_point(spec: Sequence[UncertainParameter]) -> np.ndarray:
+    """The unit-hypercube coordinates of the project's defaults."""
+    return np.array([float(p.to_unit(p.nominal)) for p in spec])
+
+
+# -- samples -----------------------------------------------------------------------------------------------
+def morris_sample(spec: Sequence[UncertainParameter], trajectories: int, levels: int = 4,
+                  seed: int = 1) -> np.ndarray:
+    """Morris trajectories on the unit hypercube, ``(trajectories (k + 1), k)``."""
+    from SALib.sample import morris
+
+    return morris.sample(salib_problem(spec), trajectories, num_levels=levels, seed=seed)
+
+
+def lhs_sample(spec: Sequence[UncertainParameter], n: int, seed: int = 1) -> np.ndarray:
+    """A Latin hypercube sample of size ``n`` on the unit hypercube, ``(n, k)``."""
+    from SALib.sample import latin
+
+    return latin.sample(salib_problem(spec), n, seed=seed)
+
+
+# -- analyses ----------------------------------------------------------------------------------------------
+def _valid(u: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    y = np.asarray(y, dtype=float)
+    keep = np.isfinite(y)
+    return np.asarray(u)[keep], y[keep]
+
+
+def analyse_morris(spec: Sequence[UncertainParameter], unit_samples: np.ndarray, y: np.ndarray, *,
+                   levels: int = 4, seed: int = 1, point: str = "", output: str = "") -> list[dict[str, Any]]:
+    """Morris mu* (mean absolute elementary effect, in units of the output per unit-range change of the
+    parameter) with its 95 % bootstrap interval, and sigma, one row per parameter.
+
+    A failed run (NaN output) voids its trajectory: SALib's estimator needs whole trajectories, so the
+    trajectories holding a NaN are dropped before the analysis.
+    """
+    from SALib.analyze import morris
+
+    k = len(spec)
+    u = np.asarray(unit_samples, dtype=float)
+    y = np.asarray(y, dtype=float)
+    per = k + 1
+    keep = np.isfinite(y.reshape(-1, per)).all(axis=1)
+    if keep.sum() < 2:
+        return []
+    u = u.reshape(-1, per, k)[keep].reshape(-1, k)
+    y = y.reshape(-1, per)[keep].ravel()
+    res = morris.analyze(salib_problem(spec), u, y, num_levels=levels, seed=seed)
+    rows = []
+    n_runs = int(len(y))
+    for j, p in enumerate(spec):
+        mu, conf = float(res["mu_star"][j]), float(res["mu_star_conf"][j])
+        rows.append(dict(point=point, output=output, parameter=p.name, method="morris", index="mu_star",
+                         value=mu, conf=conf, low=mu - conf, high=mu + conf, n_runs=n_runs))
+        rows.append(dict(point=point, output=output, parameter=p.name, method="morris", index="sigma",
+                         value=float(res["sigma"][j]), conf=math.nan, low=math.nan, high=math.nan, n_runs=n_runs))
+    return rows
+
+
+def analyse_rbd_fast(spec: Sequence[UncertainParameter], unit_samples: np.ndarray, y: np.ndarray, *,
+                     seed: int = 1, point: str = "", output: str = "") -> list[dict[str, Any]]:
+    """RBD-FAST first-order indices S1 with 95 % bootstrap intervals, one row per parameter."""
+    from SALib.analyze import rbd_fast
+
+    u, y = _valid(unit_samples, y)
+    if len(y) < 10 or float(np.std(y)) == 0.0:
+        return []
+    # SALib's interference factor M (harmonics counted as signal) must stay well below N/2: its bias
+    # correction divides by 1 - 2M/N.  10 (SALib's default) for N >= 41, fewer harmonics for smaller samples.
+    harmonics = max(1, min(10, (len(y) - 1) // 4))
+    res = rbd_fast.analyze(salib_problem(spec), u, y, M=harmonics, seed=seed)
+    rows = []
+    for j, p in enumerate(spec):
+        s1, conf = float(res["S1"][j]), float(res["S1_conf"][j])
+        rows.append(dict(point=point, output=output, parameter=p.name, method="rbd_fast", index="S1",
+                         value=s1, conf=conf, low=s1 - conf, high=s1 + conf, n_runs=int(len(y))))
+    return rows
+
+
+def band(y: Sequence[float]) -> dict[str, float]:
+    """5 %, 50 % and 95 % points of the finite values of ``y`` (NaN when none), and their count."""
+    v = np.asarray(y, dtype=float)
+    v = v[np.isfinite(v)]
+    if not len(v):
+        return {"p05": math.nan, "p50": math.nan, "p95": math.nan, "n": 0}
+    lo, mid, hi = np.percentile(v, BAND_PERCENTILES)
+    return {"p05": float(lo), "p50": float(mid), "p95": float(hi), "n": int(len(v))}
+
+
+def optimum_probability(pocket_loss: Mapping[tuple[float, float], Sequence[float]]) -> dict[tuple[float, float], float]:
+    """Probability over the parameter samples that each (alpha, beta) pair gives the lowest pocket loss.
+
+    ``pocket_loss[(alpha, beta)][s]`` is the loss of that pocket for sample ``s`` (all pairs the same
+    number of samples).  A sample in which any pair failed (NaN) is left out; ties share the win.
+    """
+    pairs = list(pocket_loss)
+    table = np.array([np.asarray(pocket_loss[p], dtype=float) for p in pairs])  # (pairs, samples)
+    ok = np.isfinite(table).all(axis=0)
+    table = table[:, ok]
+    wins = np.zeros(len(pairs))
+    for s in range(table.shape[1]):
+        best = table[:, s] == table[:, s].min()
+        wins[best] += 1.0 / best.sum()
+    n = table.shape[1]
+    return {p: (float(wins[i] / n) if n else math.nan) for i, p in enumerate(pairs)}
+
+
+def describe(spec: Sequence[UncertainParameter]) -> list[dict[str, Any]]:
+    """Rows of the specification for tables: name, targets, kind, range, distribution, nominal, unit, source."""
+    return [dataclasses.asdict(p) | {"targets": ", ".join(p.targets)} for p in spec]

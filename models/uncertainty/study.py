@@ -1,0 +1,348 @@
+"""Sampling studies over the uncertainty specification, run through the ordinary study runner.
+
+Every sample is a :class:`~vpocket_crb.models.studies.study.CaseSpec` whose overrides are the operating point, the
+pocket and the sample's parameter values; its case id carries a hash of those overrides, so the same
+computation asked for by two analyses (the nominal case, a shared Latin hypercube sample) runs once, and an
+interrupted study resumes.  The analyses:
+
+``morris``      Morris screening of every uncertain parameter at each operating point (optimised V pocket).
+``bands``       one Latin hypercube sample per operating point: 5-95 % bands of every output and RBD-FAST
+                first-order indices.
+``optimum``     the 16 pockets of the L16 test for each of S parameter samples, at 100 N and 900 N:
+                the probability that each (alpha, beta) gives the lowest pocket loss.
+``conclusions`` the paper's qualitative conclusions (V below arc in pocket and total loss, in wall force and
+                in cage slip; pocket loss rising with speed and with load), each with the fraction of the
+                S samples in which it holds.
+``regime``      cage slip over load at 12 000 and 24 000 r/min with its band: where the bearing passes from
+                skidding to rolling.
+
+Outputs (CSV, in ``data_dir``): ``sensitivity_<point>.csv`` (:data:`uncertainty.SENSITIVITY_FIELDS`),
+``bands_<point>.csv``, ``optimum_robustness_100N.csv`` / ``_900N.csv``, ``conclusions.csv``,
+``regime_map.csv``.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from vpocket_crb.models.studies import study as st
+from vpocket_crb.models.studies.orthogonal import l16_design
+from vpocket_crb.models.uncertainty import spec as uq
+
+ANALYSES = ("morris", "bands", "optimum", "conclusions", "regime")
+OPTIMUM_LOADS_N = (100.0, 900.0)
+REGIME_SPEEDS_RPM = (12000.0, 24000.0)
+REGIME_LOADS_N = (100.0, 200.0, 300.0, 500.0, 700.0, 900.0)
+#: (label, speed / (r/min), load / N) of the conclusion checks
+CONCLUSION_POINTS = (("12000rpm_100N", 12000.0, 100.0), ("24000rpm_100N", 24000.0, 100.0),
+                     ("24000rpm_900N", 24000.0, 900.0))
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """Sample sizes: Morris trajectories, Latin hypercube size per point, samples for optimum, conclusions
+    and regime map."""
+
+    trajectories: int = 10
+    lhs: int = 64
+    scenario_samples: int = 16
+
+
+FULL = Sizes()
+QUICK = Sizes(trajectories=2, lhs=10, scenario_samples=2)
+
+
+def _pocket(pocket: st.PocketSpec) -> dict[str, Any]:
+    return st._pocket_overrides(pocket)  # noqa: SLF001 - the study module's own pocket encoding
+
+
+def case_spec(study: str, speed: float, load: float, pocket: st.PocketSpec, sample: Mapping[str, float],
+              run_options: Mapping[str, Any]) -> st.CaseSpec:
+    """One sampled case; the id is readable (point, pocket) plus a hash of all overrides and run options."""
+    ov = {"operating__inner_speed_rpm": float(speed), "operating__radial_load": float(load),
+          **_pocket(pocket), **{k: float(v) for k, v in sample.items()}}
+    digest = hashlib.sha1(json.dumps({"o": ov, "r": dict(run_options)}, sort_keys=True,
+                                     default=str).encode()).hexdigest()[:12]
+    shape = pocket[0] if pocket[0] == "arc" else f"v{pocket[1]:g}-{pocket[2]:g}"
+    return st.CaseSpec(study, f"uq_n{speed:g}_W{load:g}_{shape}_{digest}", ov, dict(run_options))
+
+
+def _csv_text(rows: Sequence[Mapping[str, Any]], fields: Sequence[str]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(fields), lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: _fmt(r.get(k)) for k in fields})
+    return buf.getvalue()
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float | np.floating):  # numpy 2 scalars repr as "np.float64(...)": write the number
+        f = float(v)
+        return "" if not math.isfinite(f) else repr(f)
+    if isinstance(v, np.integer):
+        return str(int(v))
+    return str(v)
+
+
+def _write_csv(path: Path, rows: Sequence[Mapping[str, Any]], fields: Sequence[str]) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    st.atomic_write_text(path, _csv_text(rows, fields))
+    return path
+
+
+def _read_csv(path: Path) -> list[dict[str, str]]:
+    if not path.is_file():
+        return []
+    with path.open(newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _values(rows_by_id: Mapping[str, Mapping[str, Any]], specs: Sequence[st.CaseSpec], column: str) -> np.ndarray:
+    """The ``column`` of each spec's row (NaN for failed cases, and for cases that did not converge)."""
+    out = []
+    for s in specs:
+        r = rows_by_id.get(s.case_id, {})
+        v = r.get(column)
+        ok = not r.get("error") and bool(r.get("converged"))
+        try:
+            out.append(float(v) if ok and v not in (None, "") else math.nan)
+        except (TypeError, ValueError):
+            out.append(math.nan)
+    return np.array(out)
+
+
+class UncertaintyStudy:
+    """Build the cases of the chosen analyses, run them in one call of the study runner, analyse.
+
+    Parameters
+    ----------
+    out_dir : Path
+        Study folder (cases/ and the runner's CSVs).
+    data_dir : Path
+        Where the analysis CSVs go (``docs/data`` to publish).
+    spec : sequence of UncertainParameter, optional
+        The specification (:func:`uncertainty.load_spec` by default).
+    sizes : Sizes
+        Sample sizes (:data:`FULL` or :data:`QUICK`).
+    run_options : mapping
+        ``run_case`` keyword arguments for every case.
+    points : sequence of str
+        Keys of :data:`uncertainty.OPERATING_POINTS` for ``morris`` and ``bands``.
+    seed : int
+        Seed of every sampler.
+    """
+
+    def __init__(self, out_dir: Path, data_dir: Path, spec: Sequence[uq.UncertainParameter] | None = None,
+                 sizes: Sizes = FULL, run_options: Mapping[str, Any] | None = None,
+                 points: Sequence[str] = tuple(uq.OPERATING_POINTS), seed: int = 1,
+                 base_overrides: Mapping[str, Any] | None = None) -> None:
+        self.out_dir, self.data_dir = Path(out_dir), Path(data_dir)
+        self.spec = tuple(uq.load_spec() if spec is None else spec)
+        self.sizes, self.seed, self.points = sizes, seed, tuple(points)
+        self.run_options = {**st.DEFAULT_RUN_OPTIONS, **dict(run_options or {})}
+        self.base_overrides = dict(base_overrides or {})
+        for p in self.points:
+            if p not in uq.OPERATING_POINTS:
+                raise ValueError(f"unknown operating point {p!r}; known: {sorted(uq.OPERATING_POINTS)}")
+        self._lhs_scen = uq.lhs_sample(self.spec, self.sizes.scenario_samples, seed=self.seed + 7)
+
+    # -- sample -> case ------------------------------------------------------------------------------
+    def _sample(self, unit_row: np.ndarray) -> dict[str, float]:
+        values = uq.to_physical(self.spec, unit_row[None, :])[0]
+        return {**uq.overrides_for(self.spec, values), **self.base_overrides}
+
+    def _case(self, study: str, speed: float, load: float, pocket: st.PocketSpec, unit_row: np.ndarray) -> st.CaseSpec:
+        return case_spec(study, speed, load, pocket, self._sample(unit_row), self.run_options)
+
+    def _nominal(self, study: str, speed: float, load: float, pocket: st.PocketSpec = st.OPTIMISED_V) -> st.CaseSpec:
+        return case_spec(study, speed, load, pocket, dict(self.base_overrides), self.run_options)
+
+    # -- plans: (specs, analyse(rows_by_id) -> written paths) ------------------------------------------
+    def plan(self, analysis: str) -> tuple[list[st.CaseSpec], Callable[[Mapping[str, Mapping[str, Any]]], list[Path]]]:
+        """The cases of ``analysis`` and the function that analyses their rows and writes its CSVs."""
+        return getattr(self, f"_plan_{analysis}")()
+
+    def _plan_morris(self):
+        u = uq.morris_sample(self.spec, self.sizes.trajectories, seed=self.seed)
+        per_point = {p: [self._case(f"uq_morris_{p}", *uq.OPERATING_POINTS[p], st.OPTIMISED_V, row) for row in u]
+                     for p in self.points}
+
+        per = len(self.spec) + 1
+        half = (self.sizes.trajectories // 2) * per  # the first half of the trajectories: a convergence check
+
+        def analyse(rows):
+            paths = []
+            for p, specs in per_point.items():
+                out, out_half = [], []
+                for y in uq.OUTPUTS:
+                    vals = _values(rows, specs, y)
+                    out += uq.analyse_morris(self.spec, u, vals, seed=self.seed, point=p, output=y)
+                    if half >= 2 * per:
+                        for r in uq.analyse_morris(self.spec, u[:half], vals[:half], seed=self.seed, point=p,
+                                                   output=y):
+                            out_half.append({**r, "method": "morris_half"})
+                self._merge_sensitivity(p, "morris_half", out_half)
+                paths.append(self._merge_sensitivity(p, "morris", out))
+            return paths
+
+        return [s for v in per_point.values() for s in v], analyse
+
+    def _plan_bands(self):
+        u = uq.lhs_sample(self.spec, self.sizes.lhs, seed=self.seed + 1)
+        per_point = {p: [self._case(f"uq_bands_{p}", *uq.OPERATING_POINTS[p], st.OPTIMISED_V, row) for row in u]
+                     for p in self.points}
+        nominal = {p: self._nominal(f"uq_bands_{p}", *uq.OPERATING_POINTS[p]) for p in self.points}
+
+        def analyse(rows):
+            paths = []
+            for p, specs in per_point.items():
+                out, brow = [], []
+                for y in uq.OUTPUTS:
+                    vals = _values(rows, specs, y)
+                    out += uq.analyse_rbd_fast(self.spec, u, vals, seed=self.seed, point=p, output=y)
+                    b = uq.band(vals)
+                    nom = _values(rows, [nominal[p]], y)[0]
+                    brow.append({"point": p, "output": y, "nominal": nom, **b, "n_samples": len(specs)})
+                paths.append(self._merge_sensitivity(p, "rbd_fast", out))
+                paths.append(_write_csv(self.data_dir / f"bands_{p}.csv", brow,
+                                        ("point", "output", "nominal", "p05", "p50", "p95", "n", "n_samples")))
+            return paths
+
+        return [s for v in per_point.values() for s in v] + list(nominal.values()), analyse
+
+    def _plan_optimum(self):
+        pairs = [(float(a), float(b)) for a, b in l16_design()]
+        cases = {(load, pr): [self._case(f"uq_optimum_{load:g}N", 24000.0, load, ("v", *pr), row)
+                              for row in self._lhs_scen]
+                 for load in OPTIMUM_LOADS_N for pr in pairs}
+
+        def analyse(rows):
+            paths = []
+            for load in OPTIMUM_LOADS_N:
+                loss = {pr: _values(rows, cases[(load, pr)], "pocket_power_W") for pr in pairs}
+                prob = uq.optimum_probability(loss)
+                out = [{"alpha_deg": a, "beta_deg": b, "p_optimal": prob[(a, b)],
+                        "pocket_power_p05_W": uq.band(loss[(a, b)])["p05"],
+                        "pocket_power_p50_W": uq.band(loss[(a, b)])["p50"],
+                        "pocket_power_p95_W": uq.band(loss[(a, b)])["p95"],
+                        "n_samples": int(np.isfinite(np.array(list(loss.values()))).all(axis=0).sum())}
+                       for a, b in pairs]
+                paths.append(_write_csv(self.data_dir / f"optimum_robustness_{load:g}N.csv", out,
+                                        ("alpha_deg", "beta_deg", "p_optimal", "pocket_power_p05_W",
+                                         "pocket_power_p50_W", "pocket_power_p95_W", "n_samples")))
+            return paths
+
+        return [s for v in cases.values() for s in v], analyse
+
+    def _plan_conclusions(self):
+        pockets = {"v": st.OPTIMISED_V, "arc": st.ARC}
+        cases = {(lab, pk): [self._case("uq_conclusions", sp, ld, pockets[pk], row) for row in self._lhs_scen]
+                 for lab, sp, ld in CONCLUSION_POINTS for pk in pockets}
+
+        def analyse(rows):
+            def col(lab, pk, c):
+                return _values(rows, cases[(lab, pk)], c)
+
+            def wall_max(lab, pk):
+                return np.nanmax(np.column_stack([col(lab, pk, f"wall_force_{w}_max_N") for w in "ac"]), axis=1)
+
+            checks: list[tuple[str, np.ndarray, np.ndarray]] = []
+            for lab, _, _ in CONCLUSION_POINTS:
+                checks += [
+                    (f"V pocket loss (eq. 14) below arc at {lab}", col(lab, "v", "pocket_power_W"),
+                     col(lab, "arc", "pocket_power_W")),
+                    (f"V total loss (eq. 18) below arc at {lab}", col(lab, "v", "total_power_W"),
+                     col(lab, "arc", "total_power_W")),
+                    (f"V cage slip below arc at {lab}", col(lab, "v", "cage_slip"), col(lab, "arc", "cage_slip")),
+                    (f"V largest wall force (walls a, c) below arc at {lab}", wall_max(lab, "v"), wall_max(lab, "arc")),
+                ]
+            pk_low, pk_fast, pk_heavy = (col(lab, "v", "pocket_power_W") for lab, _, _ in CONCLUSION_POINTS)
+            checks += [
+                ("V pocket loss rises with speed (12000 -> 24000 r/min, 100 N)", pk_low, pk_fast),
+                ("V pocket loss rises with load (100 -> 900 N, 24000 r/min)", pk_fast, pk_heavy),
+            ]
+            out = []
+            for text, lo, hi in checks:
+                ok = np.isfinite(lo) & np.isfinite(hi)
+                n = int(ok.sum())
+                out.append({"conclusion": text, "p_holds": float(np.mean(lo[ok] < hi[ok])) if n else math.nan,
+                            "n_samples": n})
+            return [_write_csv(self.data_dir / "conclusions.csv", out, ("conclusion", "p_holds", "n_samples"))]
+
+        return [s for v in cases.values() for s in v], analyse
+
+    def _plan_regime(self):
+        cases = {(sp, ld): [self._case("uq_regime", sp, ld, st.OPTIMISED_V, row) for row in self._lhs_scen]
+                 for sp in REGIME_SPEEDS_RPM for ld in REGIME_LOADS_N}
+        nominal = {(sp, ld): self._nominal("uq_regime", sp, ld) for sp in REGIME_SPEEDS_RPM for ld in REGIME_LOADS_N}
+
+        def analyse(rows):
+            out = []
+            for (sp, ld), specs in cases.items():
+                b = uq.band(_values(rows, specs, "cage_slip"))
+                nom = _values(rows, [nominal[(sp, ld)]], "cage_slip")[0]
+                out.append({"speed_rpm": sp, "load_N": ld, "slip_nominal": nom,
+                            "slip_p05": b["p05"], "slip_p50": b["p50"], "slip_p95": b["p95"], "n": b["n"],
+                            "n_samples": len(specs)})
+            return [_write_csv(self.data_dir / "regime_map.csv", out,
+                               ("speed_rpm", "load_N", "slip_nominal", "slip_p05", "slip_p50", "slip_p95", "n",
+                                "n_samples"))]
+
+        return [s for v in cases.values() for s in v] + list(nominal.values()), analyse
+
+    # -- helpers -------------------------------------------------------------------------------------
+    def _merge_sensitivity(self, point: str, method: str, rows: Sequence[Mapping[str, Any]]) -> Path:
+        """Write ``sensitivity_<point>.csv``, keeping the rows of the other methods already there."""
+        path = self.data_dir / f"sensitivity_{point}.csv"
+        kept = [r for r in _read_csv(path) if r.get("method") != method]
+        return _write_csv(path, kept + list(rows), uq.SENSITIVITY_FIELDS)
+
+    def run(self, analyses: Sequence[str], **runner: Any) -> tuple[list[Path], list[dict[str, Any]]]:
+        """Run the cases of ``analyses`` in one study-runner call (``runner``: its keyword arguments),
+        then analyse; returns the written CSVs and the runner's rows."""
+        plans = [self.plan(a) for a in analyses]
+        specs = [s for sp, _ in plans for s in sp]
+        rows = st.run_study(specs, self.out_dir, **runner)
+        by_id = {r["case_id"]: r for r in rows}
+        paths = [p for _, analyse in plans for p in analyse(by_id)]
+        paths.append(self._write_cost(analyses, plans, by_id))
+        return paths, rows
+
+    def _write_cost(self, analyses: Sequence[str], plans: Sequence[tuple[list[st.CaseSpec], Any]],
+                    by_id: Mapping[str, Mapping[str, Any]]) -> Path:
+        """``uncertainty_cost.csv``: per analysis, its distinct cases, how many failed or did not converge,
+        and the summed simulated time and wall time of their runs (a shared case counts in each analysis)."""
+        path = self.data_dir / "uncertainty_cost.csv"
+        fields = ("analysis", "points", "sizes", "cases", "failed", "not_converged", "simulated_s", "wall_s",
+                  "engine")
+        sizes = {"morris": f"r = {self.sizes.trajectories}", "bands": f"N = {self.sizes.lhs}"}
+        key = ("analysis", "points", "sizes")
+        kept = {tuple(r.get(k, "") for k in key): r for r in _read_csv(path)}
+        for name, (specs, _) in zip(analyses, plans, strict=True):
+            rr = [by_id[c] for c in dict.fromkeys(s.case_id for s in specs)]
+
+            def total(col: str, rr=rr) -> float:
+                return float(sum(float(r[col]) for r in rr if r.get(col) not in (None, "")
+                                 and math.isfinite(float(r[col]))))
+
+            pts = " ".join(self.points) if name in ("morris", "bands") else "-"
+            sz = sizes.get(name, f"S = {self.sizes.scenario_samples}")
+            kept[(name, pts, sz)] = {"analysis": name, "points": pts, "sizes": sz, "cases": len(rr),
+                                     "failed": sum(bool(r.get("error")) for r in rr),
+                                     "not_converged": sum(not r.get("error") and not r.get("converged")
+                                                          for r in rr),
+                                     "simulated_s": total("simulated_s"), "wall_s": total("wall_s"),
+                                     "engine": self.run_options.get("engine")}
+        return _write_csv(path, list(kept.values()), fields)
