@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from vpocket_crb.models.params.parameters import POCKET_SHAPES
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -31,7 +32,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--out", type=Path, required=True, help="folder for the frames (created)")
     ap.add_argument("--t-end", type=float, default=5.0e-4, help="simulated time / s [default 5e-4]")
     ap.add_argument("--frames", type=int, default=4, help="number of frames, evenly over the run [default 4]")
-    ap.add_argument("--pocket", choices=("v", "arc"), default="v", help="pocket shape [default v]")
+    ap.add_argument("--pocket", choices=POCKET_SHAPES, default="v", help="pocket shape [default v]")
     ap.add_argument("--speed", type=float, default=None, help="inner-ring speed / (r/min) [default: the model's]")
     ap.add_argument("--size", type=int, nargs=2, default=(800, 800), metavar=("W", "H"),
                     help="image size in pixels [default 800 800]")

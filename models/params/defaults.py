@@ -21,7 +21,26 @@ from pathlib import Path
 from typing import Any
 
 from vpocket_crb.models.errors import RunOptionError
-from vpocket_crb.models.params.parameters import read_toml
+from vpocket_crb.models.params.parameters import Operating, Pocket, read_toml
+
+# -- the paper's operating points and pocket, defined once --------------------------------------------
+#: Operating ranges of the paper: 12000-24000 r/min at 100 N (Fig. 6, 9, 12), 100-900 N at 24000 r/min
+#: (Fig. 7, 10).  The paper does not list its sample points; five evenly spaced ones are used.
+PAPER_SPEEDS_RPM: tuple[float, ...] = (12000.0, 15000.0, 18000.0, 21000.0, 24000.0)
+PAPER_LOADS_N: tuple[float, ...] = (100.0, 300.0, 500.0, 700.0, 900.0)
+LOW_SPEED_RPM = PAPER_SPEEDS_RPM[0]  # Fig. 11 (a)
+#: The default operating point (``Operating()``) is the paper's high speed and light load.
+HIGH_SPEED_RPM = Operating().inner_speed_rpm  # Tables 5, 6, Fig. 7, 10
+LIGHT_LOAD_N = Operating().radial_load  # Table 5, Fig. 6, 9, 12
+CRITICAL_LOAD_N = PAPER_LOADS_N[-1]  # Table 6
+#: The paper's three reference points, by name: (inner speed / (r/min), radial load / N).
+PAPER_POINTS: dict[str, tuple[float, float]] = {
+    "12000rpm_100N": (LOW_SPEED_RPM, LIGHT_LOAD_N),
+    "24000rpm_100N": (HIGH_SPEED_RPM, LIGHT_LOAD_N),
+    "24000rpm_900N": (HIGH_SPEED_RPM, CRITICAL_LOAD_N),
+}
+#: Wall angles (alpha, beta) / deg of the paper's optimised V pocket (section 3.4): the default ``Pocket()``.
+OPTIMISED_ANGLES_DEG: tuple[float, float] = (Pocket().alpha_deg, Pocket().beta_deg)
 
 #: RK4 step of a run / s.  The step-size study (docs/model.md §10.3) shows 2 us within the scatter of
 #: 1 us for the stable-stage means at half the cost.

@@ -170,6 +170,10 @@ class Lubricant:
         _in_closed("lubricant.temperature_C", self.temperature_C, -60.0, 300.0)
 
 
+#: The pocket shapes the model holds: the V pocket and the paper's ordinary arc pocket.
+POCKET_SHAPES: tuple[str, ...] = ("v", "arc")
+
+
 @dataclass(frozen=True)
 class Pocket:
     """Cage pocket: V pocket (walls a, c at alpha; b, d at beta) or ordinary arc pocket."""
@@ -200,8 +204,9 @@ class Pocket:
                                "the paper's eq. (5) reads as k = 2"})
 
     def __post_init__(self) -> None:
-        if self.shape not in ("v", "arc"):
-            raise ParameterError(f"pocket.shape must be 'v' or 'arc', got {self.shape!r}")
+        if self.shape not in POCKET_SHAPES:
+            raise ParameterError(f"pocket.shape must be one of {', '.join(map(repr, POCKET_SHAPES))}, got "
+                                 f"{self.shape!r}", key="pocket.shape")
         _in_open("pocket.alpha_deg", self.alpha_deg, 0.0, 90.0)
         _in_open("pocket.beta_deg", self.beta_deg, 0.0, 90.0)
         _positive("pocket.clearance", self.clearance)

@@ -30,6 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from vpocket_crb.models.params.defaults import OPTIMISED_ANGLES_DEG, PAPER_POINTS
 from vpocket_crb.models.studies.orthogonal import range_analysis
 from vpocket_crb.models.studies.study import COMPONENTS, read_csv
 
@@ -43,8 +44,8 @@ COMPONENT_TITLES = {
     "cage_guide": "cage guide land, eq. (17)",
     "total": "total, eq. (18)",
 }
-PAPER_WALL_POINTS = ((12000.0, 100.0), (24000.0, 100.0), (24000.0, 900.0))  # Fig. 11 (a), (b), (c)
-OPTIMISED = ("v", 40.0, 50.0)
+PAPER_WALL_POINTS = tuple(PAPER_POINTS.values())  # Fig. 11 (a), (b), (c)
+OPTIMISED = ("v", *OPTIMISED_ANGLES_DEG)
 HOLLOW_NOTE = "hollow marker: not converged (transient mean)"
 DPI = 120
 

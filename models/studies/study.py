@@ -44,7 +44,16 @@ from vpocket_crb.models.output.safe_io import (
     strict_json,
     write_manifest,
 )
-from vpocket_crb.models.params.defaults import RUN_DEFAULTS, STUDY_ENGINE
+from vpocket_crb.models.params.defaults import (  # noqa: F401 - the paper's points are read through this module too
+    CRITICAL_LOAD_N,
+    HIGH_SPEED_RPM,
+    LIGHT_LOAD_N,
+    OPTIMISED_ANGLES_DEG,
+    PAPER_LOADS_N,
+    PAPER_SPEEDS_RPM,
+    RUN_DEFAULTS,
+    STUDY_ENGINE,
+)
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.studies.orthogonal import PAPER_LEVELS_DEG, l16_design
 
@@ -53,16 +62,8 @@ DEFAULT_RUN_OPTIONS: dict[str, Any] = {**{k: RUN_DEFAULTS[k] for k in ("step", "
                                        "engine": STUDY_ENGINE}
 
 
-#: Operating ranges of the paper: 12000-24000 r/min at 100 N (Fig. 6, 9, 12), 100-900 N at 24000 r/min
-#: (Fig. 7, 10).  The paper does not list its sample points; five evenly spaced ones are used.
-PAPER_SPEEDS_RPM: tuple[float, ...] = (12000.0, 15000.0, 18000.0, 21000.0, 24000.0)
-PAPER_LOADS_N: tuple[float, ...] = (100.0, 300.0, 500.0, 700.0, 900.0)
-LIGHT_LOAD_N = 100.0  # Table 5, Fig. 6, 9, 12
-CRITICAL_LOAD_N = 900.0  # Table 6
-HIGH_SPEED_RPM = 24000.0  # Tables 5, 6, Fig. 7, 10
-
 PocketSpec = tuple[str, float | None, float | None]  # ("v", alpha_deg, beta_deg) or ("arc", None, None)
-OPTIMISED_V: PocketSpec = ("v", 40.0, 50.0)  # section 3.4
+OPTIMISED_V: PocketSpec = ("v", *OPTIMISED_ANGLES_DEG)  # section 3.4
 ARC: PocketSpec = ("arc", None, None)  # the "ordinary bearing" of section 4
 DEFAULT_POCKETS: tuple[PocketSpec, ...] = (OPTIMISED_V, ARC)
 #: The 16 V pockets of Table 4 (Fig. 6, 7 show them all).

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from vpocket_crb.models.params.defaults import PAPER_POINTS
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 
 SPEC_PATH = Path(__file__).with_name("uncertainty.toml")
@@ -42,10 +43,7 @@ DISTRIBUTIONS = ("uniform", "loguniform")
 
 #: Operating points of the sensitivity study: (inner speed / (r/min), radial load / N).
 OPERATING_POINTS: dict[str, tuple[float, float]] = {
-    "24000rpm_100N": (24000.0, 100.0),
-    "24000rpm_900N": (24000.0, 900.0),
-    "12000rpm_100N": (12000.0, 100.0),
-}
+    name: PAPER_POINTS[name] for name in ("24000rpm_100N", "24000rpm_900N", "12000rpm_100N")}
 #: Study-row columns analysed: cage slip, pocket loss (eq. 14 and dissipated), inner-raceway loss (eq. 15
 #: and dissipated) and total loss (eq. 18 and dissipated).
 OUTPUTS: tuple[str, ...] = (

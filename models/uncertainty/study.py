@@ -34,17 +34,23 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from vpocket_crb.models.params.defaults import (
+    CRITICAL_LOAD_N,
+    HIGH_SPEED_RPM,
+    LIGHT_LOAD_N,
+    LOW_SPEED_RPM,
+    PAPER_POINTS,
+)
 from vpocket_crb.models.studies import study as st
 from vpocket_crb.models.studies.orthogonal import l16_design
 from vpocket_crb.models.uncertainty import spec as uq
 
 ANALYSES = ("morris", "bands", "optimum", "conclusions", "regime")
-OPTIMUM_LOADS_N = (100.0, 900.0)
-REGIME_SPEEDS_RPM = (12000.0, 24000.0)
+OPTIMUM_LOADS_N = (LIGHT_LOAD_N, CRITICAL_LOAD_N)
+REGIME_SPEEDS_RPM = (LOW_SPEED_RPM, HIGH_SPEED_RPM)
 REGIME_LOADS_N = (100.0, 200.0, 300.0, 500.0, 700.0, 900.0)
 #: (label, speed / (r/min), load / N) of the conclusion checks
-CONCLUSION_POINTS = (("12000rpm_100N", 12000.0, 100.0), ("24000rpm_100N", 24000.0, 100.0),
-                     ("24000rpm_900N", 24000.0, 900.0))
+CONCLUSION_POINTS = tuple((name, *point) for name, point in PAPER_POINTS.items())
 
 
 @dataclass(frozen=True)
@@ -224,7 +230,7 @@ class UncertaintyStudy:
 
     def _plan_optimum(self):
         pairs = [(float(a), float(b)) for a, b in l16_design()]
-        cases = {(load, pr): [self._case(f"uq_optimum_{load:g}N", 24000.0, load, ("v", *pr), row)
+        cases = {(load, pr): [self._case(f"uq_optimum_{load:g}N", HIGH_SPEED_RPM, load, ("v", *pr), row)
                               for row in self._lhs_scen]
                  for load in OPTIMUM_LOADS_N for pr in pairs}
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs
 from vpocket_crb.models.params import defaults
-from vpocket_crb.models.params.parameters import BearingParams, ParameterError, load_toml
+from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError, load_toml
 from vpocket_crb.models.run import interrupt
 
 PROG = "run_case.py"
@@ -36,7 +36,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--speed", type=float, help="inner ring speed / (r/min) [default 24000]")
     ap.add_argument("--load", type=float, help="radial load / N [default 100]")
-    ap.add_argument("--pocket", choices=["v", "arc"], help="pocket shape [default v]")
+    ap.add_argument("--pocket", choices=POCKET_SHAPES, help="pocket shape [default v]")
     ap.add_argument("--alpha", type=float, help="V-pocket wall angle alpha / deg, in (0, 90) [default 40]")
     ap.add_argument("--beta", type=float, help="V-pocket wall angle beta / deg, in (0, 90) [default 50]")
     ap.add_argument("--rollers", type=int, help="number of rollers [default 26]")

@@ -24,7 +24,7 @@ from vpocket_crb.contact_callbacks.kernel_layout import ACC_NAMES, R_FN_IN, R_FN
 from vpocket_crb.models.engines.ode_model import OdeBearing
 from vpocket_crb.models.output.safe_io import atomic_write_text, strict_json
 from vpocket_crb.models.params.defaults import MODEL_RECORD_PERIOD
-from vpocket_crb.models.params.parameters import BearingParams, ParameterError
+from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -142,7 +142,7 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--speed", type=float, default=None, help="inner ring speed, r/min (default 24000)")
     ap.add_argument("--load", type=float, default=None, help="radial load, N (default 100)")
-    ap.add_argument("--pocket", choices=("v", "arc"), default=None, help="pocket shape (default v)")
+    ap.add_argument("--pocket", choices=POCKET_SHAPES, default=None, help="pocket shape (default v)")
     ap.add_argument("--alpha", type=float, default=None, help="V pocket angle alpha, deg")
     ap.add_argument("--beta", type=float, default=None, help="V pocket angle beta, deg")
     ap.add_argument("--rollers", type=int, default=None, help="number of rollers (default 26)")
