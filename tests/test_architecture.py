@@ -148,3 +148,18 @@ def test_architecture_page_names_existing_files():
     assert len(named) > 20
     missing = sorted(n for n in named if not (ROOT / n).exists())
     assert not missing, missing
+
+
+def test_architecture_figure_record_is_current():
+    """docs/data/architecture.json (behind docs/figures/architecture.png) lists the rooms' imports as the
+    sources hold them: a new import between rooms means redrawing the figure."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("architecture_figure", ROOT / "scripts" / "architecture_figure.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    record = module.room_graph()
+    assert module.main(["--check"]) == 0, "run python scripts/architecture_figure.py"
+    # the drawn layers respect the rule the tests above check: every import points to a lower layer
+    level = module.layers(record)
+    assert all(level[d] < level[r] for r, deps in record.items() for d in deps)
