@@ -11,5 +11,6 @@ recording       values recorded at accepted steps, shared by both engines
 progress        progress bars over simulated time
 kernel_checks   array-length checks at the entry points of the compiled kernels
 graphics        Exudyn graphics data of the bearing for the renderer and the solution viewer
+assembly        add_bearing: the bearing's items added into a caller's Exudyn system
 =============== ============================================================
 """

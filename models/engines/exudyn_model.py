@@ -17,17 +17,16 @@ explicit form of the velocity constraint that Exudyn's explicit solvers would dr
 from __future__ import annotations
 
 import math
-import struct
 import subprocess
 import sys
 import time
 from collections.abc import Callable
-from typing import Any
 
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
+from vpocket_crb.models.engines.assembly import RecordHook, add_bearing
 from vpocket_crb.models.engines.kernel_checks import check_force_buffers
 from vpocket_crb.models.engines.progress import STOPPED_EARLY, finish_bar, simulation_bar
 from vpocket_crb.models.engines.recording import Recording, failure_message, failure_time
@@ -124,8 +123,8 @@ class ExudynBearing:
         self.record_every = max(1, int(round(record_period / step)))
         self.z = params.geometry.n_rollers
         self.n_nodes = self.z + 2
-        self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag = bf.make_workspace(
-            pack_parameters(params, self.derived, penetration_limit), self.z)
+        self._buffers = bf.make_workspace(pack_parameters(params, self.derived, penetration_limit), self.z)
+        self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag = self._buffers
         if q0 is None or v0 is None:
             q0, v0, _ = quasi_static_state(params, self.derived, speed_fraction)
         self.q0 = np.asarray(q0, float)
@@ -136,82 +135,17 @@ class ExudynBearing:
         self._build(sensors)
 
     # ------------------------------------------------------------------ build
-    def _add_bodies(self) -> Any:
-        """A new system with the inner ring, the rollers and the cage as planar rigid bodies
-        (``self.nodes``); returns the system."""
-        d = self.derived
-        self.SC = exu.SystemContainer()
-        mbs = self.SC.AddSystem()
-        self.mbs = mbs
-        masses = [(d.inner_ring_mass_kg, d.inner_ring_inertia_kg_m2)]
-        masses += [(d.roller_mass_kg, d.roller_inertia_kg_m2)] * self.z
-        masses += [(d.cage_mass_kg, d.cage_inertia_kg_m2)]
-        self.nodes = []
-        for i, (m, inertia) in enumerate(masses):
-            k = 3 * i
-            node = mbs.AddNode(eii.NodeRigidBody2D(
-                referenceCoordinates=[0.0, 0.0, 0.0],
-                initialCoordinates=list(self.q0[k:k + 3]),
-                initialVelocities=list(self.v0[k:k + 3])))
-            mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=m, inertia=inertia))
-            self.nodes.append(node)
-        return mbs
-
-    def _add_accumulators(self, mbs: Any) -> tuple[int, Any]:
-        """The energy-accumulator node and the generic object's mass matrix: zero on the bodies (their
-        mass is in ObjectRigidBody2D), unity on the accumulators, so their accelerations are powers."""
-        acc_node = mbs.AddNode(eii.NodeGenericODE2(
-            referenceCoordinates=[0.0] * bf.N_ACC, initialCoordinates=[0.0] * bf.N_ACC,
-            initialCoordinates_t=[0.0] * bf.N_ACC, numberOfODE2Coordinates=bf.N_ACC))
-        nb = 3 * self.n_nodes
-        n_q = nb + bf.N_ACC
-        mass = exu.MatrixContainer()
-        mass.SetWithSparseMatrix(np.array([[nb + k, nb + k, 1.0] for k in range(bf.N_ACC)]),
-                                 numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
-        return acc_node, mass
-
     def _build(self, sensors: bool) -> None:
-        mbs = self._add_bodies()
-        self.acc_node, mass = self._add_accumulators(mbs)
-        kernel = bf.evaluate_forces
-        callback_kernel = bf.callback_forces
-        ws, par, F, rec, grec, flag = self.ws, self.par, self.F, self.rec_buf, self.grec_buf, self.flag
-        nb = 3 * self.n_nodes
-        recording = self.recording
-        # RK44 calls the user function exactly 4 times per step (t, t+h/2, t+h/2, t+h), the
-        # first with the accepted state of the step start: that call also records, so the
-        # recording costs no extra crossing into Python.
-        calls = self._calls = {"n": 0, "step0": 0, "last": -1}
-        record_every = self.record_every
-        # Exudyn hands q and q_t over as Python lists and converts a returned ndarray element by
-        # element: packing a list into bytes (read as an array inside the kernel) and unpacking F
-        # into a tuple are the cheapest crossings measured (docs/model.md §10.1)
-        fromiter = np.fromiter
-        f64 = np.float64
-        n_q = nb + bf.N_ACC
-        layout = struct.Struct(f"{n_q}d")
-        pack = layout.pack
-        unpack = layout.unpack_from
-
-        def force_callback(mbs_, t, item_number, q, q_t):  # noqa: ARG001 - Exudyn's signature
-            c = calls["n"]
-            calls["n"] = c + 1
-            if c & 3 == 0:
-                n = calls["step0"] + (c >> 2)
-                if n % record_every == 0 and n > calls["last"]:
-                    calls["last"] = n
-                    qa = fromiter(q, f64, n_q)
-                    qda = fromiter(q_t, f64, n_q)
-                    rec[:] = 0.0  # the arc pocket writes walls a and c only
-                    kernel(t, qa, qda, par, F, rec, grec, flag, True)
-                    recording.append(t, qa[:nb], qda[:nb], qda[nb:], rec, grec)
-                    return unpack(F)
-            callback_kernel(t, pack(*q), pack(*q_t), ws, False)
-            return unpack(F)
-
-        self._force_callback = force_callback
-        mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=self.nodes + [self.acc_node], massMatrix=mass,
-                                            forceUserFunction=force_callback))
+        self.SC = exu.SystemContainer()
+        mbs = self.mbs = self.SC.AddSystem()
+        # RK44 calls the user function exactly 4 times per step (t, t+h/2, t+h/2, t+h), the first with
+        # the accepted state of the step start: that call also records (every record_every steps)
+        self._calls = {"n": 0, "step0": 0, "last": -1}
+        items = add_bearing(mbs, self.params, q0=self.q0, v0=self.v0, derived=self.derived, workspace=self._buffers,
+                            record=RecordHook(self._calls, self.record_every, self.recording))
+        self.items = items
+        self.nodes, self.acc_node = items.nodes, items.accumulator_node
+        self._force_callback = items.force_callback
         if sensors:
             ovt = exu.OutputVariableType
             for name, node in (("inner_ring", self.nodes[0]), ("cage", self.nodes[-1])):
@@ -222,13 +156,7 @@ class ExudynBearing:
                 nodeNumber=self.nodes[1], storeInternal=True, writeToFile=False,
                 outputVariableType=ovt.AngularVelocity))
         mbs.Assemble()
-        # warm-up call (compiles the kernel once, from numba's cache when present)
-        self.F[:] = 0.0
-        q_w, qd_w = np.concatenate([self.q0, np.zeros(bf.N_ACC)]), np.concatenate([self.v0, np.zeros(bf.N_ACC)])
-        check_force_buffers(q_w, qd_w, par, F, rec, grec, flag)  # the callback's arrays have these lengths
-        kernel(0.0, q_w, qd_w, par, F, rec, grec, flag, True)
-        callback_kernel(0.0, pack(*self.q0, *[0.0] * bf.N_ACC), pack(*self.v0, *[0.0] * bf.N_ACC), ws, False)
-        self.flag[:] = 0.0
+        items.warm_up()
 
     # ------------------------------------------------------------------ run
     def evaluate(self, q: np.ndarray, qd: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
