@@ -20,6 +20,7 @@ name                       what it is
 ``ExudynBearing``          the Exudyn multibody model of the bearing
 ``OdeBearing``             the independent hand-written ODE twin
 ``JointVariantBearing``    the bearing with 3-D bodies held in the plane by Exudyn joints
+``add_bearing``            the bearing's items added into a caller's Exudyn system (a larger model)
 ``balanced_start``         the torque-balanced start state
 ``make_spec``              a study case from parameter overrides
 ``speed_sweep``, ...       the paper's studies (``load_sweep``, ``orthogonal``, ``v_vs_arc``)
@@ -57,6 +58,7 @@ _EXPORTS = {
     "ExudynBearing": "vpocket_crb.models.engines.exudyn_model",
     "OdeBearing": "vpocket_crb.models.engines.ode_model",
     "JointVariantBearing": "vpocket_crb.models.engines.joint_variant",
+    "add_bearing": "vpocket_crb.models.engines.assembly",
     "make_spec": "vpocket_crb.models.studies.study",
     "speed_sweep": "vpocket_crb.models.studies.study",
     "load_sweep": "vpocket_crb.models.studies.study",
