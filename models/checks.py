@@ -52,8 +52,19 @@ def _finite_positive(name: str, value: Any) -> float:
 
 
 def check_run_range(params: BearingParams) -> None:
-    """Raise ParameterError when the bearing lies outside the range a run has been shown to work in."""
+    """Raise ParameterError when the bearing is not admissible (:func:`models.admissibility.check_admissible`)
+    or lies outside the range a run has been shown to work in."""
+    from .admissibility import check_admissible
+
     op, z = params.operating, params.geometry.n_rollers
+    if z < MIN_ROLLERS:
+        raise ParameterError(f"geometry.n_rollers = {z}: at least {MIN_ROLLERS} rollers are needed to carry "
+                             "the load (with fewer the quasi-static start has no solution)")
+    if op.inner_speed_rpm <= 0.0:
+        raise ParameterError(f"operating.inner_speed_rpm = {op.inner_speed_rpm:g} r/min: a run needs a speed in "
+                             f"(0, {MAX_SPEED_RPM:g}] r/min (the range shown to run; the paper covers "
+                             "12000-24000)")
+    check_admissible(params)
     if z < MIN_ROLLERS:
         raise ParameterError(f"geometry.n_rollers = {z}: at least {MIN_ROLLERS} rollers are needed to carry "
                              "the load (with fewer the quasi-static start has no solution)")

@@ -135,6 +135,28 @@ def dowson_higginson_min_film(radius_x: float, entrainment_speed: float, load_pe
     return radius_x * 2.65 * u_dimless**0.7 * g_dimless**0.54 * w_dimless**-0.13
 
 
+#: The parameters each derived mass or inertia is computed from (named when it is not positive).
+_INERTIAL_SOURCES = {
+    "roller": "materials.rollers.density, geometry.roller_diameter, geometry.roller_length",
+    "cage": "materials.cage.density, geometry.cage_inner_diameter, geometry.cage_outer_diameter, "
+            "geometry.cage_width, geometry.n_rollers, geometry.roller_diameter, geometry.roller_length, "
+            "pocket.clearance (the annulus less the pockets)",
+    "inner ring": "materials.rings.density, geometry.bore_diameter, geometry.roller_diameter, "
+                  "raceway.radial_clearance, geometry.width",
+}
+
+
+def _check_inertial(p: BearingParams, values: dict[str, tuple[float, str]]) -> None:
+    """Raise ParameterError naming the parameters behind a derived mass or inertia that is not > 0."""
+    from .parameters import ParameterError
+
+    for name, (value, unit) in values.items():
+        if not (math.isfinite(value) and value > 0.0):
+            body = name.rsplit(" ", 1)[0]
+            raise ParameterError(f"the {name} derived from the geometry is {value:.4g} {unit}, not > 0: the "
+                                 f"parameters {_INERTIAL_SOURCES[body]} describe no solid body")
+
+
 @dataclass(frozen=True)
 class Derived:
     """Quantities derived from the parameters, SI; each field's metadata gives its ``unit`` and its
@@ -244,6 +266,10 @@ def derive(p: BearingParams) -> Derived:
     rb = 0.5 * g.bore_diameter
     m_i = rho_i * math.pi * ((0.5 * d_in) ** 2 - rb**2) * g.width
     i_i = 0.5 * m_i * ((0.5 * d_in) ** 2 + rb**2)
+
+    _check_inertial(p, {"roller mass": (m_r, "kg"), "roller inertia": (i_r, "kg m^2"),
+                        "cage mass": (m_c, "kg"), "cage inertia": (i_c, "kg m^2"),
+                        "inner ring mass": (m_i, "kg"), "inner ring inertia": (i_i, "kg m^2")})
 
     gd = p.guide
     if gd.land_diameter is not None:
