@@ -399,3 +399,59 @@ def explain_failure(p: BearingParams, message: str) -> str:
         return message
     return (f"{message}; the inputs farthest from their defaults, most likely responsible: "
             f"{'; '.join(culprits)}")
+
+
+# -- inputs without effect ---------------------------------------------------------------------------
+#: Parameter keys that have no effect in a coupled thermal run: it sets them itself from the oil supply
+#: (the mist's oil fraction) and the network's film temperature.
+THERMAL_SETS: dict[str, str] = {
+    "lubricant.oil_volume_fraction": "the thermal run derives the mist's oil fraction from the oil supply",
+    "lubricant.temperature_C": "the thermal run sets the oil temperature from its network",
+}
+
+
+def file_keys(tables: Mapping[str, Any], where: str) -> dict[str, str]:
+    """The parameter keys a parameter file's tables set, each with where it came from (``where [group] key``);
+    the ``[run]`` and ``[thermal]`` tables count as ``run`` and ``thermal`` keys."""
+    out: dict[str, str] = {}
+    for grp, sub in tables.items():
+        if not isinstance(sub, dict):
+            continue
+        if not sub:
+            out[f"{grp}.*"] = f"{where} [{grp}]"  # an empty table: present, for the rules on whole tables
+        for key, value in sub.items():
+            if grp == "materials" and isinstance(value, dict):
+                for k2 in value:
+                    out[f"materials.{key}.{k2}"] = f"{where} [materials.{key}] {k2}"
+            else:
+                out[f"{grp}.{key}"] = f"{where} [{grp}] {key}"
+    return out
+
+
+def check_no_effect(given: Mapping[str, str], p: BearingParams, thermal: bool) -> None:
+    """Refuse an input that would have no effect in the run, from a file or the command line alike.
+
+    Parameters
+    ----------
+    given : mapping of str to str
+        Every key the user set (``pocket.alpha_deg``, ``thermal.flow_l_min``, ...) and where (an option
+        such as ``--alpha`` or a file's ``p.toml [pocket] alpha_deg``).
+    p : BearingParams
+        The parameter set built from them.
+    thermal : bool
+        Whether the run couples the thermal network (``--thermal``).
+    """
+    def refuse(keys: list[str], why: str) -> None:
+        if keys:
+            names = " and ".join(given[k] for k in keys)
+            raise ParameterError(f"{names} ha{'ve' if len(keys) > 1 else 's'} no effect {why}")
+
+    if p.pocket.shape == "arc":
+        refuse([k for k in ("pocket.alpha_deg", "pocket.beta_deg") if k in given],
+               "with the arc pocket (its wall angles are those of the V pocket only)")
+    if not thermal:
+        refuse([k for k in given if k.startswith("thermal.")][:3],
+               "without --thermal (thermal inputs act in a coupled thermal run only)")
+    else:
+        refuse([k for k in THERMAL_SETS if k in given],
+               "with --thermal (" + "; ".join(THERMAL_SETS[k] for k in THERMAL_SETS if k in given) + ")")

@@ -371,8 +371,9 @@ class FolderLock:
     ``with FolderLock(folder, option="--out"):`` raises :class:`FolderLockedError` while another live
     process holds it; a lock of a process that no longer exists on this host is taken over."""
 
-    def __init__(self, folder: str | Path, option: str = "--out") -> None:
-        self.path = Path(folder) / LOCK_NAME
+    def __init__(self, folder: str | Path, option: str = "--out", path: str | Path | None = None) -> None:
+        self.path = Path(folder) / LOCK_NAME if path is None else Path(path)
+        self.folder = Path(folder)
         self.option = option
         self.token = f"{os.getpid()}@{socket.gethostname()}"
         self.held = False
@@ -396,7 +397,7 @@ class FolderLock:
                         continue
                     info = self._read()
                 raise FolderLockedError(
-                    f"{self.option} {self.path.parent} is in use by another run (process {info.get('pid', '?')} "
+                    f"{self.option} {self.folder} is in use by another run (process {info.get('pid', '?')} "
                     f"on {info.get('host', '?')}, since {info.get('since', '?')}); wait for it to end, or delete "
                     f"{self.path} if that process no longer runs") from None
             with os.fdopen(fd, "w", encoding="utf-8") as fh:
@@ -404,7 +405,7 @@ class FolderLock:
                            "since": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")}, fh)
             self.held = True
             return
-        raise FolderLockedError(f"{self.option} {self.path.parent}: could not take the lock {self.path}")
+        raise FolderLockedError(f"{self.option} {self.folder}: could not take the lock {self.path}")
 
     def _read(self) -> dict[str, Any]:
         try:
@@ -425,3 +426,11 @@ class FolderLock:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def output_lock(target: str | Path, option: str = "--out") -> FolderLock:
+    """The lock of an output (a folder replaced as a whole, or a single file): a lock file beside it,
+    ``.<name>.vpocket-crb.lock``, so that it survives the folder's atomic exchange.  Two runs into one
+    output cannot both succeed: the second is refused (:class:`FolderLockedError`) while the first runs."""
+    target = Path(target)
+    return FolderLock(target, option=option, path=target.parent / f".{target.name}{LOCK_NAME}")

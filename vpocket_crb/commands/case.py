@@ -23,7 +23,7 @@ import os
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs
+from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs, thermal_option_keys
 from vpocket_crb.models import defaults, interrupt
 from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
 
@@ -84,6 +84,24 @@ def build_params(a: argparse.Namespace) -> BearingParams:
     return p.replace(**upd) if upd else p
 
 
+#: The parameter key each option sets (the same rules apply to it as to the key in a file).
+OPTION_KEYS = {"speed": "operating.inner_speed_rpm", "load": "operating.radial_load", "pocket": "pocket.shape",
+               "alpha": "pocket.alpha_deg", "beta": "pocket.beta_deg", "rollers": "geometry.n_rollers"}
+
+
+def given_inputs(a: argparse.Namespace) -> dict[str, str]:
+    """Every parameter key the user set, from --params and the options (the options win), with where."""
+    from vpocket_crb.models.admissibility import file_keys
+    from vpocket_crb.models.parameters import read_toml
+
+    given = file_keys(read_toml(a.params), str(a.params)) if a.params else {}
+    for opt, key in OPTION_KEYS.items():
+        if getattr(a, opt) is not None:
+            given[key] = "--" + opt
+    given.update(thermal_option_keys(a))
+    return given
+
+
 def _fail(msg: str, code: int) -> int:
     print(f"{PROG}: error: {msg}" if code == 2 else f"{PROG}: {msg}", file=sys.stderr)
     return code
@@ -95,6 +113,7 @@ _OPTION_NAMES = {k: "--" + k.replace("_", "-") for k in ("step", "t_end", "t_max
 
 def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
     """Every check that can be made before simulating (ParameterError naming the option)."""
+    from vpocket_crb.models.admissibility import check_no_effect
     from vpocket_crb.models.checks import check_run_options, check_run_range
     from vpocket_crb.models.safe_io import check_output_folder
 
@@ -119,11 +138,7 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
                        "allow_coarse_step": a.allow_coarse_step}, _OPTION_NAMES)
     if a.sensor_files and a.engine != "exudyn":
         raise ParameterError("--sensor-files needs --engine exudyn (the ODE engine has no Exudyn sensors)")
-    if params.pocket.shape == "arc":
-        angles = [o for o, v in (("--alpha", a.alpha), ("--beta", a.beta)) if v is not None]
-        if angles:
-            raise ParameterError(f"{' and '.join(angles)} ha{'ve' if len(angles) > 1 else 's'} no effect with the arc "
-                                 "pocket (its wall angles are those of the V pocket only)")
+    check_no_effect(given_inputs(a), params, a.thermal)
     try:
         check_run_range(params)
     except ParameterError as exc:
@@ -150,10 +165,24 @@ def _main(argv: list[str] | None) -> int:
     a = parse(argv)
     try:
         params, out = check_inputs(a)
-        thermal = thermal_inputs(a)
+        thermal = thermal_inputs(a, params)
     except ParameterError as exc:
         return _fail(str(exc), 2)
 
+    from vpocket_crb.models.safe_io import FolderLockedError, output_lock
+
+    try:
+        lock = output_lock(out)
+        lock.acquire()
+    except FolderLockedError as exc:
+        return _fail(str(exc), 2)
+    try:
+        return _locked(a, params, out, thermal)
+    finally:
+        lock.release()
+
+
+def _locked(a: argparse.Namespace, params: BearingParams, out: Path, thermal: tuple | None) -> int:
     if thermal is not None:
         return run_thermal(a, params, out, *thermal)
 
@@ -198,10 +227,12 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
                                    record_period=a.record_period, speed_fraction=a.speed_fraction, tol=a.tol,
                                    progress=not a.quiet, start=a.start, sensor_dir=sensor_dir)
     except (RuntimeError, ValueError, ArithmeticError) as err:
+        from vpocket_crb.models.admissibility import explain_failure
+
         model = getattr(err, "model", None)
         if model is None:
-            return _fail(f"the {a.start} start failed: {err}", 1)
-        print(f"{PROG}: the simulation diverged: {err}", file=sys.stderr)
+            return _fail(explain_failure(params, f"the {a.start} start failed: {err}"), 1)
+        print(f"{PROG}: {explain_failure(params, f'the simulation diverged: {err}')}", file=sys.stderr)
         if len(model.recording.t) > 4:
             from vpocket_crb.models.results import detect_stable_window, summarise
             arr = model.recording.arrays()
@@ -215,7 +246,10 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
             keep_or_write(summary, arr, "diverged")
         return 1
     if summary.get("failed"):
-        print(f"{PROG}: the run failed a self-check: {summary['failed']}", file=sys.stderr)
+        from vpocket_crb.models.admissibility import explain_failure
+
+        print(f"{PROG}: {explain_failure(params, 'the run failed a self-check: ' + summary['failed'])}",
+              file=sys.stderr)
         keep_or_write(summary, arr, "failed")
         return 1
     try:

@@ -18,31 +18,49 @@ def add_thermal_arguments(ap: argparse.ArgumentParser) -> None:
     th.add_argument("--oil-inlet-temp", type=float, help="oil inlet temperature / degC [40]")
     th.add_argument("--ambient-temp", type=float, help="ambient temperature / degC [20]")
     th.add_argument("--oil-supply", choices=["jet", "oil-air"], help="supply mode [jet]")
-    th.add_argument("--viscosity-law", choices=["reynolds", "vogel"], default="reynolds",
-                    help="viscosity-temperature law [reynolds]")
+    th.add_argument("--viscosity-law", choices=["reynolds", "vogel"],
+                    help="viscosity-temperature law, with --thermal [reynolds]")
 
 
-def thermal_inputs(a: argparse.Namespace) -> tuple | None:
-    """(ThermalParams, OilSupply, Coupling) from --params [thermal] and the options, or None."""
-    given = [o for o, v in (("--oil-flow", a.oil_flow), ("--oil-inlet-temp", a.oil_inlet_temp),
-                            ("--ambient-temp", a.ambient_temp), ("--oil-supply", a.oil_supply)) if v is not None]
+#: The ``[thermal]`` key each thermal option sets.
+THERMAL_OPTIONS = {"oil_flow": "thermal.flow_l_min", "oil_inlet_temp": "thermal.inlet_temperature_C",
+                   "ambient_temp": "thermal.ambient_temperature_C", "oil_supply": "thermal.mode",
+                   "viscosity_law": "thermal.viscosity_law"}
+
+
+def thermal_option_keys(a: argparse.Namespace) -> dict[str, str]:
+    """The thermal keys set on the command line, each with its option."""
+    return {key: "--" + opt.replace("_", "-") for opt, key in THERMAL_OPTIONS.items() if getattr(a, opt) is not None}
+
+
+def thermal_inputs(a: argparse.Namespace, params: BearingParams) -> tuple | None:
+    """(ThermalParams, OilSupply, Coupling) from --params [thermal] and the options, checked against the
+    admissible domain for ``params`` before any dynamics, or None without --thermal (the case command
+    refuses thermal inputs without --thermal)."""
     if not a.thermal:
+        given = list(thermal_option_keys(a).values())
         if given:
-            raise ParameterError(f"{', '.join(given)} need --thermal")
+            raise ParameterError(f"{', '.join(given)} ha{'ve' if len(given) > 1 else 's'} no effect without "
+                                 "--thermal (thermal inputs act in a coupled thermal run only)")
         return None
+    from vpocket_crb.models.admissibility import check_thermal_admissible
     from vpocket_crb.models.thermal import OilSupply, ThermalParams, load_thermal_toml
     from vpocket_crb.models.thermal_coupling import Coupling
 
     tp, supply = load_thermal_toml(a.params) if a.params else (ThermalParams(), OilSupply())
     upd = {k: v for k, v in (("flow_l_min", a.oil_flow), ("inlet_temperature_C", a.oil_inlet_temp),
                              ("ambient_temperature_C", a.ambient_temp), ("mode", a.oil_supply)) if v is not None}
-    return tp, dataclasses.replace(supply, **upd), Coupling(law=a.viscosity_law)
+    supply = dataclasses.replace(supply, **upd)
+    coupling = Coupling(law=a.viscosity_law or "reynolds")
+    check_thermal_admissible(params, tp, supply, coupling)
+    return tp, supply, coupling
 
 
 def run_thermal(a: argparse.Namespace, params: BearingParams, out: Path, tp: object, supply: object,
                 coupling: object) -> int:
     """The coupled run; its outputs go into ``out`` (checked by the case command) in one atomic folder
     swap, and a run that failed a self-check is reported as failed (exit 1) without replacing anything."""
+    from vpocket_crb.models.admissibility import explain_failure
     from vpocket_crb.models.case import write_outputs
     from vpocket_crb.models.safe_io import strict_json
     from vpocket_crb.models.thermal_coupling import run_thermal_case
@@ -53,17 +71,21 @@ def run_thermal(a: argparse.Namespace, params: BearingParams, out: Path, tp: obj
             params, tp, supply, coupling, log=None if a.quiet else (lambda m: print(m, file=sys.stderr)),
             engine=a.engine, step=a.step, t_end=a.t_end, t_max=a.t_max, record_period=a.record_period,
             speed_fraction=a.speed_fraction, tol=a.tol, progress=not a.quiet, start=a.start)
-    except RuntimeError as err:
-        print(f"run_case.py: the thermal run failed: {err}", file=sys.stderr)
+    except (RuntimeError, ValueError, ArithmeticError) as err:
+        print(f"run_case.py: {explain_failure(params, f'the thermal run failed: {err}')}", file=sys.stderr)
         return 1
     if summary.get("failed"):
-        print(f"run_case.py: the thermal run failed a self-check: {summary['failed']}; nothing was written",
-              file=sys.stderr)
+        print(f"run_case.py: {explain_failure(params, 'the thermal run failed a self-check: ' + summary['failed'])}; "
+              "nothing was written", file=sys.stderr)
         return 1
     write_outputs(out, summary, arr, res.params, plots=not a.no_plots,
                   extra=lambda folder: write_thermal_outputs(folder, res, plots=not a.no_plots))
     print(strict_json({k: summary[k] for k in ("temperatures_C", "thermal_balance_residual", "thermal_iterations",
                                                "thermal_converged", "viscosity", "dissipated_power_W")}))
+    if not summary.get("thermal_converged"):
+        n_it = summary.get("thermal_iterations")
+        print(f"run_case.py: warning: the thermal iteration has NOT converged after {n_it} iterations;"
+              " the temperatures and powers are those of its last iteration", file=sys.stderr)
     print(f"results in {out}/", file=sys.stderr)
     return 0
 
