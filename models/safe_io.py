@@ -351,6 +351,8 @@ def replace_folder(out: str | Path, fill: Callable[[Path], None], kind: str = "c
             shutil.rmtree(tmp, ignore_errors=True)  # our own temporary folder, never the output
         raise
     remove_own_output(old)
+    with contextlib.suppress(OSError):
+        old.rmdir()  # an earlier empty folder, exchanged out
     return out
 
 
@@ -434,3 +436,66 @@ def output_lock(target: str | Path, option: str = "--out") -> FolderLock:
     output cannot both succeed: the second is refused (:class:`FolderLockedError`) while the first runs."""
     target = Path(target)
     return FolderLock(target, option=option, path=target.parent / f".{target.name}{LOCK_NAME}")
+
+
+# -- single output files ---------------------------------------------------------------------------------
+def manifest_listing(path: str | Path) -> Path | None:
+    """The folder whose manifest lists ``path`` (the nearest enclosing folder with a valid manifest), or
+    None when no manifest lists it."""
+    p = Path(path).resolve()
+    for folder in p.parents:
+        man = read_manifest(folder)
+        if man is not None:
+            rel = str(p.relative_to(folder))
+            return folder if rel in man["files"] else None
+    return None
+
+
+def check_output_file(path: str | Path | None, option: str) -> Path:
+    """Check that ``path`` may receive a file of this program and return it, absolute.
+
+    A new file may be written wherever the folder can be written; an existing one only when a manifest
+    of this program lists it (an earlier output, e.g. an animation added to a case folder).  Refused
+    (:class:`OutputPathError` naming ``option``): an empty path, a folder, a symbolic link, a path under a
+    file, a file no manifest lists, a place that cannot be written.  Nothing is created."""
+    text = "" if path is None else str(path)
+    if not text.strip():
+        raise OutputPathError(f"{option} is empty (an unset shell variable?): give an output file")
+    p = Path(os.path.expanduser(text))
+    if p.is_symlink():
+        raise OutputPathError(f"{option} {text} is a symbolic link; give the file itself")
+    resolved = p.resolve()
+    if resolved.is_dir():
+        raise OutputPathError(f"{option} {text} is a folder, not a file")
+    ancestor = resolved.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputPathError(f"{option} {text}: {ancestor} is a file, not a folder")
+    if resolved.exists() and manifest_listing(resolved) is None:
+        raise OutputPathError(f"{option} {text} exists and this program did not write it (no output manifest "
+                              "lists it); it is never overwritten: delete it or give a new name")
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".vpocket-crb-probe-", dir=ancestor))
+    except OSError as exc:
+        raise OutputPathError(f"{option} {text}: cannot write in {ancestor} ({exc.strerror or exc})") from None
+    return resolved
+
+
+def check_own_files(folder: str | Path, names: list[str], option: str = "--out") -> None:
+    """Refuse (:class:`OutputPathError`) when a file ``folder / name`` exists that no manifest lists."""
+    for name in names:
+        f = Path(folder) / name
+        if f.exists() and manifest_listing(f) is None:
+            raise OutputPathError(f"{option} {folder}: {name} exists and this program did not write it (no output "
+                                  "manifest lists it); it is never overwritten: move it or give another folder")
+
+
+def list_in_manifest(files: list[str | Path]) -> None:
+    """Add each of ``files`` to the manifest of the nearest enclosing folder that has one (if any)."""
+    for f in files:
+        p = Path(f).resolve()
+        for folder in p.parents:
+            if read_manifest(folder) is not None:
+                add_to_manifest(folder, [p])
+                break

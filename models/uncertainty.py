@@ -176,8 +176,71 @@ def load_spec(path: str | Path | None = None) -> tuple[UncertainParameter, ...]:
             raise ParameterError(f"{where}: the nominal of a scale is 1")
         if any(q.name == p.name for q in out):
             raise ParameterError(f"{where}: duplicate name")
+        if len(set(p.targets)) < len(p.targets):
+            raise ParameterError(f"{where}: a target is listed twice in {list(p.targets)}")
+        twice = [(q.name, t) for q in out for t in p.targets if t in q.targets]
+        if twice:
+            raise ParameterError(f"{where}: target {twice[0][1]!r} is already set by [[parameter]] {twice[0][0]!r}; "
+                                 "a parameter may be sampled by one entry only (the later would override the "
+                                 "earlier)")
+        _check_admissible_range(p, defaults, where)
         out.append(p)
+    _check_extremes(out, defaults, path)
     return tuple(out)
+
+
+#: Highest seed accepted: numpy's samplers take seeds below 2**32, and the study adds up to 7 to it.
+MAX_SEED = 2**32 - 1 - 16
+
+
+def check_seed(seed: object, name: str = "--seed") -> int:
+    """The seed as an int; ParameterError unless it is an integer in [0, MAX_SEED]."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= int(seed) <= MAX_SEED:
+        raise ParameterError(f"{name} = {seed!r}: a seed must be an integer in [0, {MAX_SEED}] (numpy's samplers "
+                             "take seeds below 2**32)")
+    return int(seed)
+
+
+def _target_range(p: UncertainParameter, defaults: BearingParams, target: str) -> tuple[float, float]:
+    """The (lowest, highest) value the samples give ``target``."""
+    if p.kind == "value":
+        return p.low, p.high
+    v = float(_field_value(defaults, target))
+    return min(p.low * v, p.high * v), max(p.low * v, p.high * v)
+
+
+def _check_admissible_range(p: UncertainParameter, defaults: BearingParams, where: str) -> None:
+    """Every target's sampled range inside its admissible domain, and no integer target."""
+    from .admissibility import PARAMETER_BOUNDS
+
+    for t in p.targets:
+        b = PARAMETER_BOUNDS.get(t)
+        if b is None:
+            raise ParameterError(f"{where}: target {t!r} is not a sampled number")
+        if b.integer:
+            raise ParameterError(f"{where}: target {t!r} is an integer; the samplers give real numbers")
+        lo, hi = _target_range(p, defaults, t)
+        if not (b.contains(lo) and b.contains(hi)):
+            raise ParameterError(f"{where}: the samples give {t} values in [{lo:g}, {hi:g}], outside its admissible "
+                                 f"domain: it must {b.text()} ({b.reason})")
+
+
+def _check_extremes(spec: Sequence[UncertainParameter], defaults: BearingParams, path: Path) -> None:
+    """Every parameter at its low and at its high end (the others nominal), and all at once at their low
+    and at their high ends, give admissible parameter sets (the relations between keys included)."""
+    from .checks import check_run_range
+
+    nominal = [p.nominal for p in spec]
+    trials = [("all at their low ends", [p.low for p in spec]), ("all at their high ends", [p.high for p in spec])]
+    for i, p in enumerate(spec):
+        for end, v in (("low", p.low), ("high", p.high)):
+            trials.append((f"{p.name} at its {end} end {v:g}", [*nominal[:i], v, *nominal[i + 1:]]))
+    for what, values in trials:
+        try:
+            check_run_range(defaults.replace(**overrides_for(spec, values, defaults)))
+        except ParameterError as exc:
+            raise ParameterError(f"uncertainty specification {path}: with {what} the parameter set is not "
+                                 f"admissible: {exc}") from None
 
 
 def salib_problem(spec: Sequence[UncertainParameter]) -> dict[str, Any]:

@@ -38,6 +38,7 @@ import numpy as np
 from . import study as st
 from . import uncertainty as uq
 from .orthogonal import l16_design
+from .parameters import ParameterError
 
 ANALYSES = ("morris", "bands", "optimum", "conclusions", "regime")
 OPTIMUM_LOADS_N = (100.0, 900.0)
@@ -95,6 +96,73 @@ def _fmt(v: Any) -> str:
     if isinstance(v, np.integer):
         return str(int(v))
     return str(v)
+
+
+#: The header of each analysis CSV, by the start of its file name.
+CSV_FIELDS: dict[str, tuple[str, ...]] = {
+    "sensitivity_": uq.SENSITIVITY_FIELDS,
+    "bands_": ("point", "output", "nominal", "p05", "p50", "p95", "n", "n_samples"),
+    "optimum_robustness_": ("alpha_deg", "beta_deg", "p_optimal", "pocket_power_p05_W", "pocket_power_p50_W",
+                            "pocket_power_p95_W", "n_samples"),
+    "conclusions": ("conclusion", "p_holds", "n_samples"),
+    "regime_map": ("speed_rpm", "load_N", "slip_nominal", "slip_p05", "slip_p50", "slip_p95", "n", "n_samples"),
+    "uncertainty_cost": ("analysis", "points", "sizes", "cases", "failed", "not_converged", "simulated_s",
+                         "wall_s", "engine"),
+}
+
+
+def _header(path: Path) -> list[str] | None:
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            return next(csv.reader(fh), None)
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return None
+
+
+def csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[str]) -> list[Path]:
+    """The CSVs that ``analyses`` write into ``data_dir``."""
+    names = ["uncertainty_cost.csv"]
+    for a in analyses:
+        if a in ("morris", "bands"):
+            names += [f"sensitivity_{p}.csv" for p in points]
+        if a == "bands":
+            names += [f"bands_{p}.csv" for p in points]
+        if a == "optimum":
+            names += ["optimum_robustness_100N.csv", "optimum_robustness_900N.csv"]
+        if a == "conclusions":
+            names.append("conclusions.csv")
+        if a == "regime":
+            names.append("regime_map.csv")
+    return [data_dir / n for n in dict.fromkeys(names)]
+
+
+def check_csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[str]) -> None:
+    """Before any case runs: every CSV the analyses will write is new, listed in an output manifest, or an
+    analysis CSV of this program (its header is the one this program writes); else OutputPathError."""
+    from .safe_io import OutputPathError, check_output_file, manifest_listing
+
+    if data_dir.exists() and not data_dir.is_dir():
+        raise OutputPathError(f"--data-dir {data_dir} is a file, not a folder")
+    for path in csv_targets(data_dir, analyses, points):
+        if not path.exists() or manifest_listing(path) is not None:
+            continue
+        fields = next(v for k, v in CSV_FIELDS.items() if path.name.startswith(k))
+        if _header(path) != list(fields):
+            raise OutputPathError(f"--data-dir {data_dir}: {path.name} exists and is not an analysis CSV of this "
+                                  f"program (its header is not {','.join(fields[:3])},...); it is never "
+                                  "overwritten: move it or give another --data-dir")
+        check_output_file(path.parent / ".probe-name", "--data-dir")  # the folder can be written
+
+
+def check_plot_data(data_dir: Path) -> None:
+    """ParameterError unless ``data_dir`` is a folder holding at least one analysis CSV to plot."""
+    if not data_dir.is_dir():
+        raise ParameterError(f"--data-dir {data_dir}: no such folder (run an analysis first)")
+    found = [p for p in data_dir.glob("*.csv") if any(p.name.startswith(k) for k in CSV_FIELDS)
+             and p.name != "uncertainty_cost.csv"]
+    if not found:
+        raise ParameterError(f"--data-dir {data_dir}: no analysis CSV (sensitivity_*, bands_*, optimum_robustness_*, "
+                             "conclusions, regime_map) to plot")
 
 
 def _write_csv(path: Path, rows: Sequence[Mapping[str, Any]], fields: Sequence[str]) -> Path:
@@ -217,8 +285,7 @@ class UncertaintyStudy:
                     nom = _values(rows, [nominal[p]], y)[0]
                     brow.append({"point": p, "output": y, "nominal": nom, **b, "n_samples": len(specs)})
                 paths.append(self._merge_sensitivity(p, "rbd_fast", out))
-                paths.append(_write_csv(self.data_dir / f"bands_{p}.csv", brow,
-                                        ("point", "output", "nominal", "p05", "p50", "p95", "n", "n_samples")))
+                paths.append(_write_csv(self.data_dir / f"bands_{p}.csv", brow, CSV_FIELDS["bands_"]))
             return paths
 
         return [s for v in per_point.values() for s in v] + list(nominal.values()), analyse
@@ -241,8 +308,7 @@ class UncertaintyStudy:
                         "n_samples": int(np.isfinite(np.array(list(loss.values()))).all(axis=0).sum())}
                        for a, b in pairs]
                 paths.append(_write_csv(self.data_dir / f"optimum_robustness_{load:g}N.csv", out,
-                                        ("alpha_deg", "beta_deg", "p_optimal", "pocket_power_p05_W",
-                                         "pocket_power_p50_W", "pocket_power_p95_W", "n_samples")))
+                                        CSV_FIELDS["optimum_robustness_"]))
             return paths
 
         return [s for v in cases.values() for s in v], analyse
@@ -280,7 +346,7 @@ class UncertaintyStudy:
                 n = int(ok.sum())
                 out.append({"conclusion": text, "p_holds": float(np.mean(lo[ok] < hi[ok])) if n else math.nan,
                             "n_samples": n})
-            return [_write_csv(self.data_dir / "conclusions.csv", out, ("conclusion", "p_holds", "n_samples"))]
+            return [_write_csv(self.data_dir / "conclusions.csv", out, CSV_FIELDS["conclusions"])]
 
         return [s for v in cases.values() for s in v], analyse
 
@@ -297,9 +363,7 @@ class UncertaintyStudy:
                 out.append({"speed_rpm": sp, "load_N": ld, "slip_nominal": nom,
                             "slip_p05": b["p05"], "slip_p50": b["p50"], "slip_p95": b["p95"], "n": b["n"],
                             "n_samples": len(specs)})
-            return [_write_csv(self.data_dir / "regime_map.csv", out,
-                               ("speed_rpm", "load_N", "slip_nominal", "slip_p05", "slip_p50", "slip_p95", "n",
-                                "n_samples"))]
+            return [_write_csv(self.data_dir / "regime_map.csv", out, CSV_FIELDS["regime_map"])]
 
         return [s for v in cases.values() for s in v] + list(nominal.values()), analyse
 
@@ -326,8 +390,7 @@ class UncertaintyStudy:
         """``uncertainty_cost.csv``: per analysis, its distinct cases, how many failed or did not converge,
         and the summed simulated time and wall time of their runs (a shared case counts in each analysis)."""
         path = self.data_dir / "uncertainty_cost.csv"
-        fields = ("analysis", "points", "sizes", "cases", "failed", "not_converged", "simulated_s", "wall_s",
-                  "engine")
+        fields = CSV_FIELDS["uncertainty_cost"]
         sizes = {"morris": f"r = {self.sizes.trajectories}", "bands": f"N = {self.sizes.lhs}"}
         key = ("analysis", "points", "sizes")
         kept = {tuple(r.get(k, "") for k in key): r for r in _read_csv(path)}

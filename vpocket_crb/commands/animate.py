@@ -47,7 +47,7 @@ import numpy as np
 from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.patches import Circle, Polygon, Wedge
 
-from vpocket_crb.models.safe_io import add_to_manifest, atomic_path
+from vpocket_crb.models.safe_io import OutputPathError, add_to_manifest, atomic_path, check_output_file, output_lock
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -436,13 +436,21 @@ def select_frames(idx: np.ndarray, frames: int) -> np.ndarray:
     return idx[pick]
 
 
+#: Upper ends of the drawing options: frames of one animation, frames per second, resolution (a 600 dpi
+#: frame of the 7.5 in figure is 4500 pixels wide), exaggeration of the radial gaps (1000 x 25 um
+#: is 25 mm, as large as the rollers).
+MAX_FRAMES, MAX_FPS, MAX_DPI, MAX_EXAGGERATE = 10_000, 100.0, 600, 1000.0
+
+
 def check_options(a: argparse.Namespace) -> None:
-    if a.frames < 1:
-        raise RunError(f"--frames must be >= 1, got {a.frames}")
-    if not (a.fps > 0 and math.isfinite(a.fps)):
-        raise RunError(f"--fps must be > 0, got {a.fps}")
-    if not (a.exaggerate >= 1.0 and math.isfinite(a.exaggerate)):
-        raise RunError(f"--exaggerate must be >= 1, got {a.exaggerate}")
+    if not 1 <= a.frames <= MAX_FRAMES:
+        raise RunError(f"--frames must lie in [1, {MAX_FRAMES}], got {a.frames}")
+    if not (math.isfinite(a.fps) and 0 < a.fps <= MAX_FPS):
+        raise RunError(f"--fps must lie in (0, {MAX_FPS:g}], got {a.fps}")
+    if not (math.isfinite(a.exaggerate) and 1.0 <= a.exaggerate <= MAX_EXAGGERATE):
+        raise RunError(f"--exaggerate must lie in [1, {MAX_EXAGGERATE:g}], got {a.exaggerate}")
+    if a.dpi > MAX_DPI:
+        raise RunError(f"--dpi must be at most {MAX_DPI}, got {a.dpi}")
     for name in ("raceway_scale", "pocket_scale"):
         v = getattr(a, name)
         if v is not None and not (v > 0 and math.isfinite(v)):
@@ -507,13 +515,45 @@ def main(argv: list[str] | None = None) -> int:
         if a.out is None and a.still is None:
             a.out = a.run / "animation.gif"
         window_indices(arr["t"], a.t0, a.t1)  # window errors before anything is written
-    except RunError as exc:
+        check_outputs(a)
+    except (RunError, OutputPathError) as exc:
         print(f"animate.py: error: {exc}", file=sys.stderr)
         return 2
-    written = render(a, summary, arr, geo)
+    bad = summary.get("failed") or summary.get("diverged")
+    if bad:
+        print(f"animate.py: warning: the run in {a.run} failed ({bad}); the drawing shows what was computed up to "
+              "the failure, not a good result", file=sys.stderr)
+    try:
+        with contextlib.ExitStack() as stack:
+            for target, option in ((a.out, "--out"), (a.still, "--still")):
+                if target is not None:
+                    stack.enter_context(output_lock(target, option))
+            written = render(a, summary, arr, geo)
+    except OutputPathError as exc:  # another animate writing the same file
+        print(f"animate.py: error: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
+        import os
+
+        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+            raise
+        print(f"animate.py: drawing failed: {type(exc).__name__}: {exc}; nothing was written", file=sys.stderr)
+        return 1
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
     return 0
+
+
+def check_outputs(a: argparse.Namespace) -> None:
+    """--out and --still: new files, or files an output manifest lists (an earlier animation of a run
+    folder); never the same file twice, never a file of the run."""
+    targets = [(t, o) for t, o in ((a.out, "--out"), (a.still, "--still")) if t is not None]
+    if len(targets) == 2 and targets[0][0].resolve() == targets[1][0].resolve():
+        raise RunError("--out and --still name the same file")
+    for target, option in targets:
+        if target.resolve() in {(a.run / f).resolve() for f in ("summary.json", "timeseries.npz")}:
+            raise RunError(f"{option} {target} is a file of the run itself")
+        check_output_file(target, option)
 
 
 if __name__ == "__main__":

@@ -50,8 +50,8 @@ import time
 from pathlib import Path
 
 from vpocket_crb.models.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP
-from vpocket_crb.models.parameters import BearingParams
-from vpocket_crb.models.safe_io import atomic_write_text
+from vpocket_crb.models.parameters import BearingParams, ParameterError
+from vpocket_crb.models.safe_io import LOCK_NAME, atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -419,12 +419,59 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rounds", type=int, help="rounds of each variant [3, quick 2]")
     ap.add_argument("--step", type=float, default=DEFAULT_STEP)
     a = ap.parse_args(argv)
-    n = a.steps or (5000 if a.quick else 20000)
-    rounds = a.rounds or (2 if a.quick else 3)
-    if n < 100 or rounds < 1 or not a.step > 0:
-        print("benchmark.py: error: need --steps >= 100, --rounds >= 1, --step > 0", file=sys.stderr)
+    try:
+        n, rounds, out = check_inputs(a)
+        from vpocket_crb.models.safe_io import FolderLock, write_manifest
+
+        created = not out.exists()
+        out.mkdir(parents=True, exist_ok=True)
+        try:
+            with FolderLock(out):
+                try:
+                    return _run(a, n, rounds)
+                finally:  # list what was written, also of a run that failed part way
+                    if any(p.name != LOCK_NAME for p in out.iterdir()):
+                        write_manifest(out, "benchmark")
+        finally:
+            if created and not any(out.iterdir()):
+                out.rmdir()
+    except ParameterError as exc:
+        print(f"benchmark.py: error: {exc}", file=sys.stderr)
         return 2
-    a.out.mkdir(parents=True, exist_ok=True)
+    except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
+        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+            raise
+        print(f"benchmark.py: the benchmark failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
+              "details)", file=sys.stderr)
+        return 1
+
+
+#: Most steps per round accepted (a round of the default model at 10 million steps takes hours).
+MAX_STEPS_PER_ROUND = 10_000_000
+#: Most rounds of each variant accepted.
+MAX_ROUNDS = 100
+
+
+def check_inputs(a: argparse.Namespace) -> tuple[int, int, Path]:
+    """(steps per round, rounds, output folder), checked before any work; ParameterError naming the option.
+    An explicit value is kept as given (``--steps 0`` is refused, never replaced by the default)."""
+    from vpocket_crb.models.checks import check_run_options
+    from vpocket_crb.models.safe_io import check_output_folder, check_own_files
+
+    n = a.steps if a.steps is not None else (5000 if a.quick else 20000)
+    rounds = a.rounds if a.rounds is not None else (2 if a.quick else 3)
+    if not 100 <= n <= MAX_STEPS_PER_ROUND:
+        raise ParameterError(f"--steps {n}: steps per round must lie in [100, {MAX_STEPS_PER_ROUND}]")
+    if not 1 <= rounds <= MAX_ROUNDS:
+        raise ParameterError(f"--rounds {rounds}: must lie in [1, {MAX_ROUNDS}]")
+    check_run_options({"step": a.step, "t_end": 200 * a.step, "record_period": a.step, "start": "epicyclic",
+                       "allow_coarse_step": True}, {"step": "--step", "t_end": "--step", "record_period": "--step"})
+    out = check_output_folder(a.out, option="--out", kind="benchmark", replace=False)
+    check_own_files(out, ["benchmark.json"])
+    return n, rounds, out
+
+
+def _run(a: argparse.Namespace, n: int, rounds: int) -> int:
     funcs = {"model": time_model, "model_sensors": time_model_sensors, "bodies_only": _floor("bodies_only"),
              "empty_callback": _floor("empty_callback"), "crossing": _floor("crossing"),
              "builtin": time_builtin, "ode": time_ode,

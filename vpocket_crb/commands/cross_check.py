@@ -154,72 +154,109 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = _parser()
-    args = ap.parse_args(argv)  # argparse exits with 2 on malformed options
+PROG = "cross_check"
+
+
+def check_inputs(args: argparse.Namespace) -> tuple[BearingParams, Path]:
+    """Every check that can be made before simulating: the case command's rules (admissible parameters,
+    the run range, no option without effect, the run options) and the output folder."""
+    from vpocket_crb.models.admissibility import check_no_effect
+    from vpocket_crb.models.checks import check_run_options, check_run_range
+    from vpocket_crb.models.safe_io import check_output_folder
+
     for name in ("horizon", "step", "speed_fraction", "record_period"):
         v = getattr(args, name)
         if not (math.isfinite(v) and v > 0):
-            ap.error(f"--{name.replace('_', '-')} must be a finite number > 0, got {v!r}")
+            raise ParameterError(f"--{name.replace('_', '-')} must be a finite number > 0, got {v!r}")
     if args.step > args.horizon:
-        ap.error("--step must not exceed --horizon")
+        raise ParameterError("--step must not exceed --horizon")
     if args.record_period < args.step:
-        ap.error("--record-period must not be smaller than --step")
+        raise ParameterError("--record-period must not be smaller than --step")
     if args.horizon / args.record_period < 4:
-        ap.error("--horizon must cover at least 4 record periods")
-    changes = {}
+        raise ParameterError("--horizon must cover at least 4 record periods")
+    check_run_options({"step": args.step, "t_end": args.horizon, "record_period": args.record_period,
+                       "speed_fraction": args.speed_fraction, "start": "epicyclic"},
+                      {"step": "--step", "t_end": "--horizon", "record_period": "--record-period",
+                       "speed_fraction": "--speed-fraction", "allow_coarse_step": "a smaller --step"})
+    changes, given = {}, {}
     for opt, key in (("speed", "operating__inner_speed_rpm"), ("load", "operating__radial_load"),
                      ("pocket", "pocket__shape"), ("alpha", "pocket__alpha_deg"),
                      ("beta", "pocket__beta_deg"), ("rollers", "geometry__n_rollers")):
         v = getattr(args, opt)
         if v is not None:
             changes[key] = v
-    try:
-        params = BearingParams().replace(**changes)
-    except ParameterError as exc:
-        ap.error(str(exc))
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        ap.error(f"--out {out} exists and is not a directory")
+            given[key.replace("__", ".")] = f"--{opt}"
+    params = BearingParams().replace(**changes)
+    check_no_effect(given, params, thermal=False)
+    check_run_range(params)
+    return params, check_output_folder(args.out, option="--out", kind="cross-check")
 
-    from vpocket_crb.models.exudyn_model import ExudynBearing
 
-    z = params.geometry.n_rollers
-    ode = OdeBearing(params, step=args.step, record_period=args.record_period,
-                     speed_fraction=args.speed_fraction)
-    exu = ExudynBearing(params, step=args.step, record_period=args.record_period, q0=ode.q0, v0=ode.v0)
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; 0 both engines ran, 1 a run diverged or failed, 2 bad input (nothing written)."""
+    import os
+
+    args = _parser().parse_args(argv)  # argparse exits with 2 on malformed options
     try:
-        wall_ode = ode.run(args.horizon)
-        wall_exu = exu.run(args.horizon)
-    except RuntimeError as exc:
-        print(f"cross_check: a run diverged: {exc}", file=sys.stderr)
+        return _main(args)
+    except ParameterError as exc:  # an input, the output folder or its lock
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
+        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+            raise
+        print(f"{PROG}: the cross-check failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
+              "details)", file=sys.stderr)
         return 1
-    a, b = ode.recording.arrays(), exu.recording.arrays()
-    shape = params.pocket.shape
-    result = compare(a, b, z, shape)
-    report = {
-        "case": {"inner_speed_rpm": params.operating.inner_speed_rpm,
-                 "radial_load_N": params.operating.radial_load, "pocket": params.pocket.shape,
-                 "alpha_deg": params.pocket.alpha_deg, "beta_deg": params.pocket.beta_deg,
-                 "rollers": z, "horizon_s": args.horizon, "step_s": args.step,
-                 "speed_fraction": args.speed_fraction, "record_period_s": args.record_period},
-        **result,
-        "thresholds": THRESHOLDS,
-        "passed": passed(result),
-        "wall_s": {"ode": wall_ode, "exudyn": wall_exu},
-        "ms_per_step": {"ode": 1e3 * wall_ode / max(ode.steps_done, 1),
-                        "exudyn": 1e3 * wall_exu / max(exu.steps_done, 1)},
-        "max_forces_N": {"raceway_inner": float(np.max(b["rec"][:, :, R_FN_IN])),
-                         "raceway_outer": float(np.max(b["rec"][:, :, R_FN_OUT])),
-                         "pocket": float(np.max(b["rec"][:, :, wall_columns(shape)]))},
-        # the arc pocket has no walls b, d: their record columns must be 0 (a non-zero value
-        # means uninitialised memory in that engine's record, not a physics difference)
-        "undefined_wall_columns_max_abs": {"ode": undefined_wall_values(a["rec"], shape),
-                                           "exudyn": undefined_wall_values(b["rec"], shape)},
-    }
-    out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out / "cross_check.json", strict_json(report) + "\n")
-    plot(out / "cross_check.png", a, b, z, shape)
+
+
+def _main(args: argparse.Namespace) -> int:
+    from vpocket_crb.models.admissibility import explain_failure
+    from vpocket_crb.models.safe_io import output_lock, replace_folder
+
+    params, out = check_inputs(args)
+    with output_lock(out):
+        from vpocket_crb.models.exudyn_model import ExudynBearing
+
+        z = params.geometry.n_rollers
+        try:
+            ode = OdeBearing(params, step=args.step, record_period=args.record_period,
+                             speed_fraction=args.speed_fraction)
+            exu = ExudynBearing(params, step=args.step, record_period=args.record_period, q0=ode.q0, v0=ode.v0)
+            wall_ode = ode.run(args.horizon)
+            wall_exu = exu.run(args.horizon)
+        except (RuntimeError, ValueError, ArithmeticError) as exc:
+            print(f"{PROG}: {explain_failure(params, f'a run diverged: {exc}')}; nothing was written", file=sys.stderr)
+            return 1
+        a, b = ode.recording.arrays(), exu.recording.arrays()
+        shape = params.pocket.shape
+        result = compare(a, b, z, shape)
+        report = {
+            "case": {"inner_speed_rpm": params.operating.inner_speed_rpm,
+                     "radial_load_N": params.operating.radial_load, "pocket": params.pocket.shape,
+                     "alpha_deg": params.pocket.alpha_deg, "beta_deg": params.pocket.beta_deg,
+                     "rollers": z, "horizon_s": args.horizon, "step_s": args.step,
+                     "speed_fraction": args.speed_fraction, "record_period_s": args.record_period},
+            **result,
+            "thresholds": THRESHOLDS,
+            "passed": passed(result),
+            "wall_s": {"ode": wall_ode, "exudyn": wall_exu},
+            "ms_per_step": {"ode": 1e3 * wall_ode / max(ode.steps_done, 1),
+                            "exudyn": 1e3 * wall_exu / max(exu.steps_done, 1)},
+            "max_forces_N": {"raceway_inner": float(np.max(b["rec"][:, :, R_FN_IN])),
+                             "raceway_outer": float(np.max(b["rec"][:, :, R_FN_OUT])),
+                             "pocket": float(np.max(b["rec"][:, :, wall_columns(shape)]))},
+            # the arc pocket has no walls b, d: their record columns must be 0 (a non-zero value
+            # means uninitialised memory in that engine's record, not a physics difference)
+            "undefined_wall_columns_max_abs": {"ode": undefined_wall_values(a["rec"], shape),
+                                               "exudyn": undefined_wall_values(b["rec"], shape)},
+        }
+
+        def fill(folder: Path) -> None:
+            atomic_write_text(folder / "cross_check.json", strict_json(report) + "\n")
+            plot(folder / "cross_check.png", a, b, z, shape)
+
+        replace_folder(out, fill, kind="cross-check")
     print(json.dumps({k: report[k] for k in ("trajectory_max_rel_diff", "stable_mean_rel_diff", "passed")},
                      indent=2))
     return 0

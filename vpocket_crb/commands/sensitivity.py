@@ -25,6 +25,7 @@ from pathlib import Path
 from vpocket_crb.models import uncertainty as uq
 from vpocket_crb.models.defaults import STUDY_ENGINE
 from vpocket_crb.models.parameters import ParameterError
+from vpocket_crb.models.safe_io import check_output_folder
 
 PROG = "vpocket-crb sensitivity"
 
@@ -56,22 +57,49 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 some case failed, 2 bad input)."""
+    import os
+
+    a = parse(argv)
+    try:
+        return _main(a)
+    except ParameterError as exc:  # an input, an output path, a lock
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
+        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+            raise
+        print(f"{PROG}: failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for details)",
+              file=sys.stderr)
+        return 1
+
+
+def _main(a: argparse.Namespace) -> int:
     from vpocket_crb.models import uncertainty_plots as up
     from vpocket_crb.models import uncertainty_study as us
 
-    a = parse(argv)
-    data_dir = a.data_dir or a.out
+    data_dir = a.data_dir if a.data_dir is not None else a.out
     if data_dir is None:
         print(f"{PROG}: error: give --out (or --data-dir for plot)", file=sys.stderr)
         return 2
-    fig_dir = a.fig_dir or Path(data_dir) / "figures"
+    fig_dir = a.fig_dir if a.fig_dir is not None else Path(data_dir) / "figures"
     if a.analysis == "plot":
+        idle = [o for o, v in (("--out", a.out), ("--quick", a.quick or None), ("--trajectories", a.trajectories),
+                               ("--samples", a.samples), ("--scenario-samples", a.scenario_samples),
+                               ("--t-max", a.t_max), ("--spec", a.spec), ("--workers", a.workers),
+                               ("--scheduler", a.scheduler)) if v is not None]
+        if idle:
+            raise ParameterError(f"{', '.join(idle)} ha{'s' if len(idle) == 1 else 've'} no effect with 'plot' (it "
+                                 "only redraws the figures from the CSVs of --data-dir)")
+        us.check_plot_data(Path(data_dir))
+        if Path(fig_dir).exists() and not Path(fig_dir).is_dir():
+            raise ParameterError(f"--fig-dir {fig_dir} is a file, not a folder")
         for p in up.plot_all(data_dir, fig_dir):
             print(p)
         return 0
     try:
         if a.out is None:
             raise ParameterError("--out is required")
+        uq.check_seed(a.seed)
         for name in ("trajectories", "samples", "scenario_samples", "workers"):
             v = getattr(a, name)
             if v is not None and v < 1:
@@ -81,8 +109,9 @@ def main(argv: list[str] | None = None) -> int:
         if a.t_max is not None and not a.t_max > 0:
             raise ParameterError(f"--t-max must be > 0, got {a.t_max}")
         base = us.QUICK if a.quick else us.FULL
-        sizes = us.Sizes(trajectories=a.trajectories or base.trajectories, lhs=a.samples or base.lhs,
-                         scenario_samples=a.scenario_samples or base.scenario_samples)
+        sizes = us.Sizes(trajectories=base.trajectories if a.trajectories is None else a.trajectories,
+                         lhs=base.lhs if a.samples is None else a.samples,
+                         scenario_samples=base.scenario_samples if a.scenario_samples is None else a.scenario_samples)
         spec = uq.load_spec(a.spec)
         points = [p.strip() for p in a.points.split(",") if p.strip()]
         unknown = [p for p in points if p not in uq.OPERATING_POINTS]
@@ -91,9 +120,11 @@ def main(argv: list[str] | None = None) -> int:
         run_options = {"engine": a.engine}
         if a.t_max is not None:
             run_options["t_max"] = a.t_max
+        check_output_folder(a.out, option="--out", kind="study", replace=False)
         study = us.UncertaintyStudy(a.out, data_dir, spec, sizes, run_options, points, a.seed)
         analyses = list(us.ANALYSES) if a.analysis == "all" else [a.analysis]
         n = len({s.case_id for an in analyses for s in study.plan(an)[0]})
+        us.check_csv_targets(Path(data_dir), analyses, points)
     except ParameterError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
