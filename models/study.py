@@ -479,17 +479,38 @@ def _case_json(spec: CaseSpec, row: Mapping[str, Any], summary: Mapping[str, Any
     return strict_json(doc, indent=1)
 
 
-def _stored_doc(out_dir: str | Path, case_id: str) -> dict[str, Any] | None:
+def _refuse_constant(name: str) -> Any:
+    raise ValueError(f"the non-JSON number {name}")
+
+
+def stored_problem(out_dir: str | Path, case_id: str) -> str | None:
+    """Why ``<out>/cases/<case_id>.json`` cannot be resumed from (None when it is absent or sound): not
+    readable, not strict JSON, a non-finite number, not a case file of this program, or the file of
+    another case."""
     p = case_path(out_dir, case_id)
     if not p.is_file():
         return None
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
+        doc = json.loads(p.read_text(encoding="utf-8"), parse_constant=_refuse_constant)
+    except (OSError, UnicodeDecodeError) as exc:
+        return f"unreadable ({type(exc).__name__})"
+    except ValueError as exc:
+        return f"not strict JSON ({exc})"
     if not isinstance(doc, dict) or not isinstance(doc.get("row"), dict) or not isinstance(doc.get("spec"), dict):
+        return "not a case file of this program (no spec and row)"
+    stored_id = doc["spec"].get("case_id")
+    if stored_id != case_id or doc["row"].get("case_id", case_id) != case_id:
+        return f"the file of another case ({stored_id!r})"
+    return None
+
+
+def _stored_doc(out_dir: str | Path, case_id: str) -> dict[str, Any] | None:
+    if stored_problem(out_dir, case_id) is not None:
         return None
-    return doc
+    p = case_path(out_dir, case_id)
+    if not p.is_file():
+        return None
+    return json.loads(p.read_text(encoding="utf-8"))
 
 
 def stored_conflict(out_dir: str | Path, spec: CaseSpec) -> list[str] | None:
@@ -675,7 +696,8 @@ def _shutdown(executor: Executor, client: Any, abort: bool) -> None:
 def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor | None = None,
               max_workers: int | None = None, scheduler: str | None = None, progress: bool = True,
               case_fn: Callable[[CaseSpec], Mapping[str, Any]] | None = None,
-              retry_failed: bool = False, scheduler_timeout: float = 10.0) -> list[dict[str, Any]]:
+              retry_failed: bool = False, scheduler_timeout: float = 10.0,
+              study_options: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
     """Run ``specs`` (one or several studies) and write ``<out>/cases/<case_id>.json`` per case,
     ``<out>/<study>.csv`` and its provenance sidecar ``<out>/<study>.provenance.json`` per study;
     return all rows (CSV order; powers / W, speeds / (rad/s), forces / N, times / s, see ROW_FIELDS).
@@ -694,6 +716,12 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
     case again.  ``case_fn(spec) -> row`` replaces :func:`run_one` (tests; must be picklable for process
     or Dask executors).  Progress on stderr when ``progress``.
 
+    ``study_options``: the options of the command that built the specs (``quick`` and every other that
+    shapes them); stored in the folder's manifest, and a later study into the folder with other options
+    raises StudyConflictError before anything runs, so that a folder never mixes cases of two setups.
+    A case file that is malformed, holds a non-finite number or belongs to another case is named on
+    stderr and run again (a file of another case is refused: it was put there by hand).
+
     The local pool uses the "spawn" start method (no fork of a process holding threads or an Exudyn
     system), so a calling script needs the usual ``if __name__ == "__main__":`` guard."""
     specs = list(specs)
@@ -710,6 +738,7 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
             raise ValueError(f"run_study: case id {s.case_id!r} is used for different overrides / run options "
                              f"(studies {other.study!r} and {s.study!r})")
     out_dir = check_output_folder(out_dir, option="--out", kind="study", replace=False)
+    _check_study_options(out_dir, study_options)
     client = None
     if executor is None and scheduler is not None:
         client = connect_scheduler(scheduler, scheduler_timeout)
@@ -717,6 +746,7 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         with FolderLock(out_dir):
+            _check_stored_files(out_dir, unique)
             conflicts = {s.case_id: d for s in unique.values() if (d := stored_conflict(out_dir, s))}
             if conflicts:
                 cid, diffs = next(iter(conflicts.items()))
@@ -724,11 +754,12 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
                     f"--out {out_dir} holds {len(conflicts)} finished case(s) computed with other options, e.g. "
                     f"{cid}: {'; '.join(diffs[:6])}{' ...' if len(diffs) > 6 else ''}; nothing is overwritten: "
                     "give another --out, or the same options as before")
-            write_manifest(out_dir, "study")
+            extra = {"study_options": _jsonable(dict(study_options))} if study_options is not None else None
+            write_manifest(out_dir, "study", extra)
             rows = _run_cases(specs, unique, out_dir, executor, max_workers, client, progress, case_fn,
                               retry_failed)
             client = None  # closed by _run_cases
-            write_manifest(out_dir, "study")
+            write_manifest(out_dir, "study", extra)
             return rows
     except BaseException:
         if client is not None:
@@ -736,6 +767,38 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
         if created:
             _remove_if_empty(out_dir)
         raise
+
+
+def _check_study_options(out_dir: Path, options: Mapping[str, Any] | None) -> None:
+    """StudyConflictError when ``out_dir`` holds a study run with other command options."""
+    from .safe_io import read_manifest
+
+    man = read_manifest(out_dir) if out_dir.is_dir() else None
+    stored = (man or {}).get("study_options")
+    if options is None or not isinstance(stored, dict):
+        return
+    current = _jsonable(dict(options))
+    diffs = [f"{k}: {stored.get(k)!r} -> {current.get(k)!r}" for k in sorted(set(stored) | set(current))
+             if stored.get(k) != current.get(k)]
+    if diffs:
+        raise StudyConflictError(f"--out {out_dir} holds a study run with other options ({'; '.join(diffs)}); a "
+                                 "folder never mixes cases of two setups: give another --out, or the same options "
+                                 "as before")
+
+
+def _check_stored_files(out_dir: Path, unique: Mapping[str, CaseSpec]) -> None:
+    """Name every case file that cannot be resumed from; refuse one that holds another case."""
+    import sys
+
+    for cid in unique:
+        why = stored_problem(out_dir, cid)
+        if why is None:
+            continue
+        rel = case_path(out_dir, cid).relative_to(out_dir)
+        if why.startswith("the file of another case"):
+            raise StudyConflictError(f"--out {out_dir}: {rel} is {why}, not of {cid!r} (copied or renamed by "
+                                     "hand?); it is not overwritten: move it away")
+        print(f"{rel} is {why}: the case is run again", file=sys.stderr)
 
 
 def connect_scheduler(address: str, timeout: float = 10.0) -> Any:

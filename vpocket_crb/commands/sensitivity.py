@@ -130,7 +130,9 @@ def _main(a: argparse.Namespace) -> int:
         return 2
     print(f"{PROG}: {', '.join(analyses)}: {n} cases ({len(spec)} uncertain parameters, {sizes}), engine "
           f"{a.engine}", file=sys.stderr)
-    paths, rows = study.run(analyses, max_workers=a.workers, scheduler=a.scheduler, progress=not a.quiet)
+    paths, rows = study.run(analyses, max_workers=a.workers, scheduler=a.scheduler, progress=not a.quiet,
+                            study_options={"quick": a.quick, "engine": a.engine, "t_max": a.t_max,
+                                           "spec": str(a.spec) if a.spec is not None else None})
     for p in paths:
         print(p)
     for p in up.plot_all(data_dir, fig_dir):

@@ -109,9 +109,18 @@ def build_specs(a: argparse.Namespace) -> list[st.CaseSpec]:
 
 
 def _plot(out: Path) -> list[Path]:
+    """Draw the figures into ``out/figures`` under the folder's lock; a figure file there that the folder's
+    manifest does not list is never overwritten (OutputPathError); the figures drawn are listed."""
+    from vpocket_crb.models.safe_io import FolderLock, check_own_files, list_in_manifest
     from vpocket_crb.models.study_plots import plot_all
 
-    return plot_all(out)
+    figures = out / "figures"
+    if figures.is_dir():
+        check_own_files(figures, sorted(p.name for p in figures.iterdir() if p.is_file()))
+    with FolderLock(out):
+        paths = plot_all(out)
+        list_in_manifest(paths)
+    return paths
 
 
 PROG = "run_study.py"
@@ -152,7 +161,12 @@ def _plot_command(out: Path) -> int:
             print(f"{PROG}: error: {f}: not a study CSV of this program ({type(exc).__name__}: {exc})",
                   file=sys.stderr)
             return 2
-    for p in _plot(out):
+    try:
+        paths = _plot(out)
+    except ParameterError as exc:  # a figure this program did not write, the folder in use
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    for p in paths:
         print(p)
     return 0
 
@@ -214,7 +228,8 @@ def _main(argv: list[str] | None) -> int:
           file=sys.stderr)
     try:
         rows = st.run_study(specs, a.out, max_workers=a.workers, scheduler=a.scheduler, progress=not a.quiet,
-                            retry_failed=a.retry_failed)
+                            retry_failed=a.retry_failed,
+                            study_options={"quick": a.quick, "run_options": specs[0].run_options})
     except ParameterError as exc:  # output folder, lock, options differing from the stored cases, scheduler
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
@@ -223,8 +238,12 @@ def _main(argv: list[str] | None) -> int:
     for study in dict.fromkeys(s.study for s in specs):
         print(a.out / f"{study}.csv")
     if not a.no_plots:
-        for p in _plot(a.out):
-            print(p)
+        try:
+            for p in _plot(a.out):
+                print(p)
+        except ParameterError as exc:
+            print(f"{prog}: error: the figures are not drawn: {exc}", file=sys.stderr)
+            return 2
     print(f"{prog}: {len(rows)} rows, {len(transient)} not converged (transient means, converged=False), "
           f"{len(failed)} failed", file=sys.stderr)
     for r in transient[:10]:
