@@ -49,7 +49,7 @@ class Bound:
 
     def text(self) -> str:
         """The range as ``[lo, hi] unit`` (``(`` for an open end)."""
-        kind = "be an integer in " if self.integer else "lie in "
+        kind = "an integer in " if self.integer else ""
         unit = "" if self.unit == "-" else f" {self.unit}"
         return (f"{kind}{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}{')' if self.hi_open else ']'}"
                 f"{unit}")
@@ -186,7 +186,8 @@ def check_value(key: str, value: Any, bounds: Mapping[str, Bound] = PARAMETER_BO
     """Raise ParameterError naming ``key``, ``value`` and the admissible range when it lies outside."""
     b = bounds[key]
     if not b.contains(value):
-        raise ParameterError(f"{key} = {_fmt(value)} is not admissible: it must {b.text()} ({b.reason})")
+        verb = "be" if b.integer else "lie in"
+        raise ParameterError(f"{key} = {_fmt(value)} is not admissible: it must {verb} {b.text()} ({b.reason})")
 
 
 # -- relations --------------------------------------------------------------------------------------
@@ -387,7 +388,7 @@ def likely_culprits(p: BearingParams, n: int = 3) -> list[str]:
         if key == "geometry.n_rollers":
             continue  # a roller count is a choice of bearing, not a suspect value
         scored.append((_distance(float(value), float(d), b),
-                       f"{key} = {_fmt(value)} (default {_fmt(d)}, admissible: {b.text()})"))
+                       f"{key} = {_fmt(value)} (default {_fmt(d)}, admissible {b.text()})"))
     scored.sort(key=lambda s: -s[0])
     return [s for _, s in scored[:n]]
 

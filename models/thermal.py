@@ -68,7 +68,8 @@ class OilSupply:
             if not _is_number(getattr(self, name)):
                 raise ParameterError(f"thermal.{name} must be a finite number, got {getattr(self, name)!r}")
         if self.flow_l_min < 0.0:
-            raise ParameterError(f"oil flow must be a finite number >= 0 L/min, got {self.flow_l_min!r}")
+            raise ParameterError(f"thermal.flow_l_min (oil flow) must be a finite number >= 0 L/min, "
+                                 f"got {self.flow_l_min!r}")
         for name in ("inlet_temperature_C", "ambient_temperature_C"):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and -60.0 <= v <= 250.0):

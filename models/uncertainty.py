@@ -222,7 +222,7 @@ def _check_admissible_range(p: UncertainParameter, defaults: BearingParams, wher
         lo, hi = _target_range(p, defaults, t)
         if not (b.contains(lo) and b.contains(hi)):
             raise ParameterError(f"{where}: the samples give {t} values in [{lo:g}, {hi:g}], outside its admissible "
-                                 f"domain: it must {b.text()} ({b.reason})")
+                                 f"domain {b.text()} ({b.reason})")
 
 
 def _check_extremes(spec: Sequence[UncertainParameter], defaults: BearingParams, path: Path) -> None:

@@ -51,26 +51,55 @@ def main(argv: list[str] | None = None) -> int:
         return fail(f"--frames must be between 1 and 1000, got {a.frames}")
     if min(a.size) < 64 or max(a.size) > 4096:
         return fail(f"--size must be between 64 and 4096 pixels, got {a.size[0]} {a.size[1]}")
-    if a.speed is not None and not 0.0 < a.speed <= 200000.0:
-        return fail(f"--speed must be in (0, 200000] r/min, got {a.speed}")
-    if a.out.exists() and not a.out.is_dir():
-        return fail(f"--out {a.out} exists and is not a folder")
+    if a.t_end > MAX_T_END:
+        return fail(f"--t-end must be at most {MAX_T_END:g} s ({MAX_T_END / STEP:.0f} steps of {STEP:g} s), "
+                    f"got {a.t_end!r}")
+    from vpocket_crb.models.checks import check_run_range
+    from vpocket_crb.models.parameters import BearingParams, ParameterError
+    from vpocket_crb.models.safe_io import FolderLock, check_output_folder, write_manifest
+
     frames = [a.out / f"frame_{i:03d}.png" for i in range(a.frames)]
-    existing = [f for f in frames if f.exists()]
-    if existing:
-        return fail(f"--out {a.out} already holds {existing[0].name}; choose another folder")
+    try:
+        p = BearingParams().replace(pocket__shape=a.pocket)
+        if a.speed is not None:
+            p = p.replace(operating__inner_speed_rpm=a.speed)
+        check_run_range(p)  # the case command's admissibility and run range
+        out = check_output_folder(a.out, option="--out", kind="render", replace=False)
+        existing = [f for f in frames if f.exists()]
+        if existing:  # frames are never overwritten, not even this program's own
+            raise ParameterError(f"--out {a.out} already holds {existing[0].name}; choose another folder")
+    except ParameterError as exc:
+        return fail(str(exc))
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
         return fail("Exudyn's renderer needs a display; without one run: xvfb-run -a python scripts/render.py ...")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with FolderLock(out):
+            written = _render(a, p, frames)
+            write_manifest(out, "render")
+    except ParameterError as exc:  # the folder in use by another render
+        return fail(str(exc))
+    except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
+        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+            raise
+        print(f"render.py: rendering failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+    for f in written:
+        print(f)
+    return 0
 
+
+#: RK4 step of the rendered run / s, and its longest simulated time / s.
+STEP = 1.0e-6
+MAX_T_END = 0.1
+
+
+def _render(a: argparse.Namespace, p: object, frames: list[Path]) -> list[Path]:
     from vpocket_crb.contact_callbacks import bearing_forces as bf
     from vpocket_crb.models import graphics
     from vpocket_crb.models.exudyn_model import ExudynBearing
-    from vpocket_crb.models.parameters import BearingParams
 
-    p = BearingParams().replace(pocket__shape=a.pocket)
-    if a.speed is not None:
-        p = p.replace(operating__inner_speed_rpm=a.speed)
-    step = 1.0e-6
+    step = STEP
     n_steps = int(round(a.t_end / step))
     every = max(1, n_steps // max(1, a.frames - 1)) if a.frames > 1 else n_steps
     model = ExudynBearing(p, step=step, record_period=every * step, sensors=False)
@@ -84,7 +113,6 @@ def main(argv: list[str] | None = None) -> int:
     vs = SC.visualizationSettings
     vs.exportImages.saveImageSingleFile = True
     vs.exportImages.saveImageFormat = "PNG"
-    a.out.mkdir(parents=True, exist_ok=True)
     SC.renderer.Start()
     written = []
     try:
@@ -96,9 +124,7 @@ def main(argv: list[str] | None = None) -> int:
             written.append(frames[n])
     finally:
         SC.renderer.Stop()
-    for f in written:
-        print(f)
-    return 0
+    return written
 
 
 if __name__ == "__main__":
