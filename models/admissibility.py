@@ -190,6 +190,34 @@ def check_value(key: str, value: Any, bounds: Mapping[str, Bound] = PARAMETER_BO
         raise ParameterError(f"{key} = {_fmt(value)} is not admissible: it must {verb} {b.text()} ({b.reason})")
 
 
+def check_given(values: Mapping[str, Any]) -> None:
+    """Check each value the user gave (``key -> value``, from a file or an option) against its own range
+    before a parameter set is built, so that the message names that key, its value and its range (a
+    relation between keys could otherwise speak first).  Keys without a range here (unknown ones, the
+    run options) are left to their own readers."""
+    bounds = {**PARAMETER_BOUNDS, **THERMAL_BOUNDS}
+    for key, value in values.items():
+        if key in PARAMETER_CHOICES and value not in PARAMETER_CHOICES[key]:
+            raise ParameterError(f"{key} = {value!r} is not admissible: one of {PARAMETER_CHOICES[key]}")
+        if key in bounds and not (key == "guide.land_diameter" and value is None):
+            check_value(key, value, bounds)
+
+
+def file_values(tables: Mapping[str, Any]) -> dict[str, Any]:
+    """The values a parameter file's tables set, by key (``group.field``, ``materials.<part>.field``,
+    ``thermal.field``); the ``[run]`` table is read by its own reader."""
+    out: dict[str, Any] = {}
+    for grp, sub in tables.items():
+        if grp == "run" or not isinstance(sub, dict):
+            continue
+        for key, value in sub.items():
+            if grp == "materials" and isinstance(value, dict):
+                out.update({f"materials.{key}.{k2}": v2 for k2, v2 in value.items()})
+            else:
+                out[f"{grp}.{key}"] = value
+    return out
+
+
 # -- relations --------------------------------------------------------------------------------------
 def traction_range(A: float, B: float, C: float, D: float) -> tuple[float, float]:
     """(lowest, highest) traction coefficient of mu(u) = (A + B u) exp(-C u) + D over u >= 0, C > 0.

@@ -231,10 +231,9 @@ def _check_extremes(spec: Sequence[UncertainParameter], defaults: BearingParams,
     from .checks import check_run_range
 
     nominal = [p.nominal for p in spec]
-    trials = [("all at their low ends", [p.low for p in spec]), ("all at their high ends", [p.high for p in spec])]
-    for i, p in enumerate(spec):
-        for end, v in (("low", p.low), ("high", p.high)):
-            trials.append((f"{p.name} at its {end} end {v:g}", [*nominal[:i], v, *nominal[i + 1:]]))
+    trials = [(f"{p.name} at its {end} end {v:g}", [*nominal[:i], v, *nominal[i + 1:]])
+              for i, p in enumerate(spec) for end, v in (("low", p.low), ("high", p.high))]
+    trials += [("all at their low ends", [p.low for p in spec]), ("all at their high ends", [p.high for p in spec])]
     for what, values in trials:
         try:
             check_run_range(defaults.replace(**overrides_for(spec, values, defaults)))

@@ -102,6 +102,19 @@ def given_inputs(a: argparse.Namespace) -> dict[str, str]:
     return given
 
 
+def given_values(a: argparse.Namespace) -> dict[str, object]:
+    """Every value the user gave, by parameter key, from --params and the options (the options win)."""
+    from vpocket_crb.commands.case_thermal import THERMAL_OPTIONS
+    from vpocket_crb.models.admissibility import file_values
+    from vpocket_crb.models.parameters import read_toml
+
+    values = file_values(read_toml(a.params)) if a.params else {}
+    for opt, key in {**OPTION_KEYS, **THERMAL_OPTIONS}.items():
+        if getattr(a, opt) is not None:
+            values[key] = getattr(a, opt)
+    return values
+
+
 def _fail(msg: str, code: int) -> int:
     print(f"{PROG}: error: {msg}" if code == 2 else f"{PROG}: {msg}", file=sys.stderr)
     return code
@@ -113,7 +126,7 @@ _OPTION_NAMES = {k: "--" + k.replace("_", "-") for k in ("step", "t_end", "t_max
 
 def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
     """Every check that can be made before simulating (ParameterError naming the option)."""
-    from vpocket_crb.models.admissibility import check_no_effect
+    from vpocket_crb.models.admissibility import check_given, check_no_effect
     from vpocket_crb.models.checks import check_run_options, check_run_range
     from vpocket_crb.models.safe_io import check_output_folder
 
@@ -123,6 +136,7 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
         raise ParameterError(f"--load must be >= 0 N, got {a.load}")
     if a.params is not None and not a.params.is_file():
         raise ParameterError(f"--params: no such file {a.params}")
+    check_given(given_values(a))  # each value against its own range first, named with it
     params = build_params(a)  # reads --params first: its errors (not TOML, not UTF-8) name the file
     run_table = defaults.load_run_table(a.params) if a.params else {}
     given = {**run_table, **{k: getattr(a, k) for k in D if getattr(a, k) is not None}}  # set by file or option
