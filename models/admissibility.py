@@ -484,3 +484,13 @@ def check_no_effect(given: Mapping[str, str], p: BearingParams, thermal: bool) -
     else:
         refuse([k for k in THERMAL_SETS if k in given],
                "with --thermal (" + "; ".join(THERMAL_SETS[k] for k in THERMAL_SETS if k in given) + ")")
+
+
+def bounds_table(bounds: Mapping[str, Bound] | None = None) -> str:
+    """The admissible ranges as a Markdown table (docs/input_checks.md holds it; a test keeps them equal)."""
+    rows = ["| key | admissible | why |", "|---|---|---|"]
+    for key, b in (PARAMETER_BOUNDS | THERMAL_BOUNDS if bounds is None else bounds).items():
+        rows.append(f"| `{key}` | {b.text()} | {b.reason} |")
+    rows += [f"| `{key}` | one of {', '.join(repr(c) for c in choices)} | |" for key, choices in
+             PARAMETER_CHOICES.items()]
+    return "\n".join(rows)

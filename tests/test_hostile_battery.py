@@ -602,3 +602,13 @@ def test_battery_size():
     text = (ROOT / "docs" / "input_checks.md").read_text(encoding="utf-8")
     for name, n in counts.items():
         assert f"| {name} | {n} |" in text, (name, n)
+
+
+def test_the_documented_ranges_are_the_checked_ones():
+    text = (ROOT / "docs" / "input_checks.md").read_text(encoding="utf-8")
+    start, end = text.index("<!-- admissible-table -->\n"), text.index("\n<!-- /admissible-table -->")
+    assert text[start + len("<!-- admissible-table -->\n"):end] == ad.bounds_table()
+    for number in (f"[{ad.MIN_VISCOSITY:g}, {ad.MAX_VISCOSITY:g}] Pa s", f"to {ad.MAX_RUN_TEMPERATURE_C:g} °C",
+                   f"exceed {ad.MAX_TRACTION:g}", f"{ad.SLIP_SPEED_FACTOR:g} times",
+                   f"{ad.min_speed_rpm(BearingParams()):.1f} r/min", f"[0, 2^32 − {2**32 - uq.MAX_SEED}]"):
+        assert number in text, number

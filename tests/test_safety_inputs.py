@@ -58,9 +58,12 @@ def test_case_inputs(tmp_path, args, code, fragment):
 
 
 @pytest.mark.parametrize("content, fragment", [
-    (b"[operating]\nradial_load = true\n", "operating.radial_load = True is not admissible: it must lie in [0, 1e+06] N"),
-    (b"[operating]\ninner_speed_rpm = 0\n", "inner_speed_rpm = 0 r/min: a run needs a speed in (0, 100000]"),
-    (b"[geometry]\nn_rollers = 26.0\n", "geometry.n_rollers = 26.0 is not admissible: it must be an integer in [3, 200]"),
+    (b"[operating]\nradial_load = true\n",
+     "operating.radial_load = True is not admissible: it must lie in [0, 1e+06] N"),
+    (b"[operating]\ninner_speed_rpm = 0\n",
+     "operating.inner_speed_rpm = 0 is not admissible: it must lie in (0, 200000] r/min"),
+    (b"[geometry]\nn_rollers = 26.0\n",
+     "geometry.n_rollers = 26.0 is not admissible: it must be an integer in [3, 200]"),
     (b"[pocket]\nalpha_deg = \"40\"\n", "pocket.alpha_deg = '40' is not admissible: it must lie in (0, 90) deg"),
     (b"\xff\xfe[\x00o\x00", "not a UTF-8 text file"),
     (b"[pocket\n", "not valid TOML"),
