@@ -179,7 +179,11 @@ def parameter_keys() -> list[str]:
 
 
 def _fmt(value: Any) -> str:
-    return f"{value:g}" if isinstance(value, float) else repr(value)
+    """A value as the user wrote it: floats short but still floats (26.0, not 26), others by repr."""
+    if not isinstance(value, float):
+        return repr(value)
+    text = f"{value:g}"
+    return f"{text}.0" if value.is_integer() and text.lstrip("-").isdigit() else text
 
 
 def check_value(key: str, value: Any, bounds: Mapping[str, Bound] = PARAMETER_BOUNDS) -> None:

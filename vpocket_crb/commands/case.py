@@ -102,17 +102,17 @@ def given_inputs(a: argparse.Namespace) -> dict[str, str]:
     return given
 
 
-def given_values(a: argparse.Namespace) -> dict[str, object]:
-    """Every value the user gave, by parameter key, from --params and the options (the options win)."""
+def given_values(a: argparse.Namespace) -> list[dict[str, object]]:
+    """Every value the user gave, by parameter key: those of --params, then those of the options (a file's
+    value is checked even where an option overrides it, as reading the file would refuse it)."""
     from vpocket_crb.commands.case_thermal import THERMAL_OPTIONS
     from vpocket_crb.models.admissibility import file_values
     from vpocket_crb.models.parameters import read_toml
 
-    values = file_values(read_toml(a.params)) if a.params else {}
-    for opt, key in {**OPTION_KEYS, **THERMAL_OPTIONS}.items():
-        if getattr(a, opt) is not None:
-            values[key] = getattr(a, opt)
-    return values
+    in_file = file_values(read_toml(a.params)) if a.params else {}
+    options = {key: getattr(a, opt) for opt, key in {**OPTION_KEYS, **THERMAL_OPTIONS}.items()
+               if getattr(a, opt) is not None}
+    return [in_file, options]
 
 
 def _fail(msg: str, code: int) -> int:
@@ -136,7 +136,8 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
         raise ParameterError(f"--load must be >= 0 N, got {a.load}")
     if a.params is not None and not a.params.is_file():
         raise ParameterError(f"--params: no such file {a.params}")
-    check_given(given_values(a))  # each value against its own range first, named with it
+    for values in given_values(a):  # each value against its own range first, named with it
+        check_given(values)
     params = build_params(a)  # reads --params first: its errors (not TOML, not UTF-8) name the file
     run_table = defaults.load_run_table(a.params) if a.params else {}
     given = {**run_table, **{k: getattr(a, k) for k in D if getattr(a, k) is not None}}  # set by file or option
