@@ -612,3 +612,10 @@ def test_the_documented_ranges_are_the_checked_ones():
                    f"exceed {ad.MAX_TRACTION:g}", f"{ad.SLIP_SPEED_FACTOR:g} times",
                    f"{ad.min_speed_rpm(BearingParams()):.1f} r/min", f"[0, 2^32 − {2**32 - uq.MAX_SEED}]"):
         assert number in text, number
+
+
+def test_an_admissible_explicit_zero_stays_zero(tmp_path):
+    """0 N is an admissible load: given explicitly it is that load, not the default 100 N."""
+    a = case_cmd.parse(["--load", "0", "--rollers", "6", "--out", str(tmp_path / "o")])
+    params, _ = case_cmd.check_inputs(a)
+    assert params.operating.radial_load == 0.0
