@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Write the tables of docs/uncertainty.md from models/uncertainty/spec.toml and the analysis CSVs (no simulation).
+"""Write the tables of docs/uncertainty.md from models/uncertainty/uncertainty.toml and the analysis CSVs
+(no simulation).
 
     python scripts/uncertainty_tables.py [--data docs/data] [--page docs/uncertainty.md] [--check]
 

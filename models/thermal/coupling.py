@@ -23,6 +23,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from vpocket_crb.models.params.admissibility import (
+    MAX_RUN_TEMPERATURE_C,
+    THERMAL_BOUNDS,
+    check_value,
+    check_viscosity,
+    lubricant_what,
+)
 from vpocket_crb.models.params.derived import derive
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.thermal.network import (
@@ -299,3 +306,31 @@ def _time_to_fraction(res: ThermalResult, fraction: float) -> float | None:
     target = col[0] + fraction * (res.steady.temperatures_C[NODES[i]] - col[0])
     hit = np.nonzero(col >= target)[0]
     return float(res.warm_up_t[hit[0]]) if len(hit) else None
+
+
+def check_thermal_admissible(p: BearingParams, tp: Any, supply: Any, coupling: Any) -> None:
+    """Raise ParameterError unless the thermal inputs are admissible for the bearing ``p``.
+
+    Every key of ``supply`` (OilSupply) and ``tp`` (ThermalParams) within its range of
+    ``models.params.admissibility.THERMAL_BOUNDS``, the housing around the bearing, the cavity not
+    flooded solid, and the viscosity law of ``coupling`` finite over every temperature the coupled run
+    can reach (from the coldest boundary to ``models.params.admissibility.MAX_RUN_TEMPERATURE_C``).
+    """
+    for obj in (supply, tp):
+        for f in dataclasses.fields(obj):
+            key = f"thermal.{f.name}"
+            if key in THERMAL_BOUNDS:
+                check_value(key, getattr(obj, f.name), THERMAL_BOUNDS)
+    if tp.housing_outside_diameter <= p.geometry.outside_diameter:
+        raise ParameterError(f"thermal.housing_outside_diameter = {tp.housing_outside_diameter:g} m is not "
+                             f"admissible: the housing must be larger than the bearing (geometry.outside_diameter "
+                             f"= {p.geometry.outside_diameter:g} m)")
+    fed = apply_supply(p, supply)
+    x = fed.lubricant.oil_volume_fraction
+    if x >= 1.0:
+        raise ParameterError(f"thermal.flow_l_min = {supply.flow_l_min:g} L/min at {p.operating.inner_speed_rpm:g} "
+                             f"r/min gives an oil volume fraction of {x:g} in the cavity (Parker's correlation): a "
+                             "cavity full of oil is no mist; give a smaller oil flow")
+    t_lo = min(supply.inlet_temperature_C, supply.ambient_temperature_C)
+    check_viscosity(viscosity_law(fed, coupling), t_lo, MAX_RUN_TEMPERATURE_C,
+                    f"{lubricant_what(p)}, the {coupling.law} law")

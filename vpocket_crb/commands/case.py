@@ -23,7 +23,7 @@ import os
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs
+from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs, thermal_option_keys
 from vpocket_crb.models.params import defaults
 from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError, load_toml
 from vpocket_crb.models.run import interrupt
@@ -86,6 +86,37 @@ def build_params(a: argparse.Namespace) -> BearingParams:
     return p.replace(**upd) if upd else p
 
 
+#: The parameter key each option sets (the same rules apply to it as to the key in a file).
+OPTION_KEYS = {"speed": "operating.inner_speed_rpm", "load": "operating.radial_load", "pocket": "pocket.shape",
+               "alpha": "pocket.alpha_deg", "beta": "pocket.beta_deg", "rollers": "geometry.n_rollers"}
+
+
+def given_inputs(a: argparse.Namespace) -> dict[str, str]:
+    """Every parameter key the user set, from --params and the options (the options win), with where."""
+    from vpocket_crb.models.params.admissibility import file_keys
+    from vpocket_crb.models.params.parameters import read_toml
+
+    given = file_keys(read_toml(a.params), str(a.params)) if a.params else {}
+    for opt, key in OPTION_KEYS.items():
+        if getattr(a, opt) is not None:
+            given[key] = "--" + opt
+    given.update(thermal_option_keys(a))
+    return given
+
+
+def given_values(a: argparse.Namespace) -> list[dict[str, object]]:
+    """Every value the user gave, by parameter key: those of --params, then those of the options (a file's
+    value is checked even where an option overrides it, as reading the file would refuse it)."""
+    from vpocket_crb.commands.case_thermal import THERMAL_OPTIONS
+    from vpocket_crb.models.params.admissibility import file_values
+    from vpocket_crb.models.params.parameters import read_toml
+
+    in_file = file_values(read_toml(a.params)) if a.params else {}
+    options = {key: getattr(a, opt) for opt, key in {**OPTION_KEYS, **THERMAL_OPTIONS}.items()
+               if getattr(a, opt) is not None}
+    return [in_file, options]
+
+
 def _fail(msg: str, code: int) -> int:
     print(f"{PROG}: error: {msg}" if code == 2 else f"{PROG}: {msg}", file=sys.stderr)
     return code
@@ -98,6 +129,7 @@ _OPTION_NAMES = {k: "--" + k.replace("_", "-") for k in ("step", "t_end", "t_max
 def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
     """Every check that can be made before simulating (ParameterError naming the option)."""
     from vpocket_crb.models.output.safe_io import check_output_folder
+    from vpocket_crb.models.params.admissibility import check_given, check_no_effect
     from vpocket_crb.models.params.checks import check_run_options, check_run_range
 
     if a.speed is not None and a.speed <= 0:
@@ -106,6 +138,8 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
         raise ParameterError(f"--load must be >= 0 N, got {a.load}")
     if a.params is not None and not a.params.is_file():
         raise ParameterError(f"--params: no such file {a.params}")
+    for values in given_values(a):  # each value against its own range first, named with it
+        check_given(values)
     params = build_params(a)  # reads --params first: its errors (not TOML, not UTF-8) name the file
     run_table = defaults.load_run_table(a.params) if a.params else {}
     given = {**run_table, **{k: getattr(a, k) for k in D if getattr(a, k) is not None}}  # set by file or option
@@ -121,11 +155,7 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
                        "allow_coarse_step": a.allow_coarse_step}, _OPTION_NAMES)
     if a.sensor_files and a.engine != "exudyn":
         raise ParameterError("--sensor-files needs --engine exudyn (the ODE engine has no Exudyn sensors)")
-    if params.pocket.shape == "arc":
-        angles = [o for o, v in (("--alpha", a.alpha), ("--beta", a.beta)) if v is not None]
-        if angles:
-            raise ParameterError(f"{' and '.join(angles)} ha{'ve' if len(angles) > 1 else 's'} no effect with the arc "
-                                 "pocket (its wall angles are those of the V pocket only)")
+    check_no_effect(given_inputs(a), params, a.thermal)
     try:
         check_run_range(params)
     except ParameterError as exc:
@@ -152,10 +182,24 @@ def _main(argv: list[str] | None) -> int:
     a = parse(argv)
     try:
         params, out = check_inputs(a)
-        thermal = thermal_inputs(a)
+        thermal = thermal_inputs(a, params)
     except ParameterError as exc:
         return _fail(str(exc), 2)
 
+    from vpocket_crb.models.output.safe_io import FolderLockedError, output_lock
+
+    try:
+        lock = output_lock(out)
+        lock.acquire()
+    except FolderLockedError as exc:
+        return _fail(str(exc), 2)
+    try:
+        return _locked(a, params, out, thermal)
+    finally:
+        lock.release()
+
+
+def _locked(a: argparse.Namespace, params: BearingParams, out: Path, thermal: tuple | None) -> int:
     if thermal is not None:
         return run_thermal(a, params, out, *thermal)
 
@@ -200,10 +244,12 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
                                    record_period=a.record_period, speed_fraction=a.speed_fraction, tol=a.tol,
                                    progress=not a.quiet, start=a.start, sensor_dir=sensor_dir)
     except (RuntimeError, ValueError, ArithmeticError) as err:
+        from vpocket_crb.models.params.admissibility import explain_failure
+
         model = getattr(err, "model", None)
         if model is None:
-            return _fail(f"the {a.start} start failed: {err}", 1)
-        print(f"{PROG}: the simulation diverged: {err}", file=sys.stderr)
+            return _fail(explain_failure(params, f"the {a.start} start failed: {err}"), 1)
+        print(f"{PROG}: {explain_failure(params, f'the simulation diverged: {err}')}", file=sys.stderr)
         if len(model.recording.t) > 4:
             from vpocket_crb.models.analysis.results import detect_stable_window, summarise
             arr = model.recording.arrays()
@@ -217,7 +263,10 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
             keep_or_write(summary, arr, "diverged")
         return 1
     if summary.get("failed"):
-        print(f"{PROG}: the run failed a self-check: {summary['failed']}", file=sys.stderr)
+        from vpocket_crb.models.params.admissibility import explain_failure
+
+        print(f"{PROG}: {explain_failure(params, 'the run failed a self-check: ' + summary['failed'])}",
+              file=sys.stderr)
         keep_or_write(summary, arr, "failed")
         return 1
     try:
