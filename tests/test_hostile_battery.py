@@ -379,6 +379,21 @@ def test_the_study_command_stores_quick_in_its_options(tmp_path, monkeypatch):
     assert seen["study_options"]["run_options"]["t_max"] == study_cmd.QUICK_T_MAX
 
 
+def test_the_sensitivity_command_stores_seed_and_sample_sizes_in_its_options(tmp_path, monkeypatch):
+    from vpocket_crb.models.uncertainty import plots as uq_plots
+    from vpocket_crb.models.uncertainty import study as us
+
+    seen = {}
+    monkeypatch.setattr(us.UncertaintyStudy, "run", lambda self, analyses, **kw: seen.update(kw) or ([], []))
+    monkeypatch.setattr(uq_plots, "plot_all", lambda data_dir, fig_dir: [])
+    out, data, figs = tmp_path / "uq", tmp_path / "data", tmp_path / "figs"
+    assert sens_cmd.main(["bands", "--out", str(out), "--data-dir", str(data), "--fig-dir", str(figs), "--seed", "7",
+                          "--samples", "12", "--quiet"]) == 0
+    options = seen["study_options"]
+    assert options["seed"] == 7 and options["lhs"] == 12
+    assert {"trajectories", "scenario_samples", "quick", "engine", "t_max", "spec"} <= set(options)
+
+
 def _thread_pool():
     from concurrent.futures import ThreadPoolExecutor
 

@@ -132,7 +132,9 @@ def _main(a: argparse.Namespace) -> int:
           f"{a.engine}", file=sys.stderr)
     paths, rows = study.run(analyses, max_workers=a.workers, scheduler=a.scheduler, progress=not a.quiet,
                             study_options={"quick": a.quick, "engine": a.engine, "t_max": a.t_max,
-                                           "spec": str(a.spec) if a.spec is not None else None})
+                                           "spec": str(a.spec) if a.spec is not None else None, "seed": a.seed,
+                                           "trajectories": sizes.trajectories, "lhs": sizes.lhs,
+                                           "scenario_samples": sizes.scenario_samples})
     for p in paths:
         print(p)
     for p in up.plot_all(data_dir, fig_dir):
