@@ -13,7 +13,7 @@ import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
 
 from . import defaults, interrupt
-from .checks import result_failure
+from .checks import result_failure, with_status
 from .defaults import CHECK_EVERY, ENGINES, STARTS
 from .defaults import RECORD_PERIOD as DEFAULT_RECORD_PERIOD
 from .defaults import STEP as DEFAULT_STEP
@@ -83,7 +83,8 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
     -------
     summary : dict
         JSON-ready results (powers / W, speeds / (rad/s), forces / N, window / s, ...) with the
-        ``provenance`` record.
+        ``provenance`` record; its first keys are ``status`` (``"good"``, ``"warning"`` or ``"failed"``)
+        and ``warnings`` (:func:`vpocket_crb.models.checks.with_status`).
     arrays : dict of ndarray
         The recording (``t``, ``q``, ``qd``, ``acc``, ``rec``, ``grec``).
     model : ExudynBearing or OdeBearing
@@ -154,7 +155,7 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
                                  "iterations": balance.iterations, "simulated_s": balance.simulated_s,
                                  "wall_s": balance.wall_s, "accepted": balance.accepted,
                                  "speed_error": balance.speed_error})
-    return summary, arr, model
+    return with_status(summary), arr, model
 
 
 def write_outputs(out: str | Path, summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams,

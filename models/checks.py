@@ -144,3 +144,88 @@ def result_failure(summary: Mapping[str, Any]) -> str | None:
         return (f"energy residual {res:+.2%} of the drive work exceeds the limit {MAX_ENERGY_RESIDUAL:.0%}: the "
                 "integration is not accurate enough (a smaller --step?)")
     return None
+
+
+#: ``status`` of a result, the first key of summary.json: every check passed; written but not a good
+#: result (``warnings`` says why and what to do); failed (``failed`` says why).
+STATUS_GOOD = "good"
+STATUS_WARNING = "warning"
+STATUS_FAILED = "failed"
+#: Exit codes of the commands (docs/input_checks.md).
+EXIT_GOOD = 0
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_WARNING = 3
+
+
+def result_warnings(summary: Mapping[str, Any]) -> list[str]:
+    """Why a finished run that passed its self-checks is still not a good result, each with what to do.
+
+    Parameters
+    ----------
+    summary : mapping
+        A case summary (``stable_converged``, ``stable_stage``, ``start``, ``provenance``; the
+        thermal keys of a coupled run).
+
+    Returns
+    -------
+    list of str
+        One sentence per finding: the stable stage has not converged (by ``t_max``, or within a fixed
+        ``t_end``), the balanced start was not accepted, the thermal loop has not converged.  Empty
+        for a good result.
+
+    Examples
+    --------
+    >>> result_warnings({"stable_converged": True})
+    []
+    >>> result_warnings({"stable_converged": False, "stable_stage": {"reason": "SE 3 % > 1 %"},
+    ...                  "provenance": {"run_options": {"t_end": None, "t_max": 0.5}}})  # doctest: +ELLIPSIS
+    ['the stable stage has not converged by --t-max 0.5 s (SE 3 % > 1 %): ...raise --t-max (e.g. to 1 s)...']
+    """
+    out: list[str] = []
+    opts = (summary.get("provenance") or {}).get("run_options") or {}
+    if summary.get("stable_converged") is False:
+        reason = (summary.get("stable_stage") or {}).get("reason") or "no stable window"
+        if opts.get("t_end") is not None:
+            out.append(f"the stable stage has not converged within --t-end {opts['t_end']:g} s ({reason}): its "
+                       "means are those of a transient; run without --t-end (until converged, at most --t-max) "
+                       "or with a longer --t-end")
+        else:
+            t_max = opts.get("t_max", T_MAX)
+            out.append(f"the stable stage has not converged by --t-max {t_max:g} s ({reason}): the means carry "
+                       f"the standard errors given; raise --t-max (e.g. to {2 * t_max:g} s) or loosen --tol")
+    start = summary.get("start") or {}
+    if start.get("kind") == "balanced" and start.get("accepted") is False:
+        err = start.get("speed_error")
+        err_text = f" (implied cage-speed error {err:.1%})" if isinstance(err, float) and math.isfinite(err) else ""
+        out.append(f"the balanced start was not accepted{err_text}: the run began off the torque balance and its "
+                   "stable stage follows a longer transient; check the means with a larger --t-max, or use "
+                   "--start epicyclic")
+    if summary.get("thermal_converged") is False:
+        n = summary.get("thermal_iterations")
+        out.append(f"the thermal loop has not converged in {n} iterations: the temperatures and the viscosity "
+                   "are those of the last iteration; raise --t-max (or lower --tol) so that each iteration's "
+                   "power is steadier than the loop's 1 % power tolerance")
+    return out
+
+
+def with_status(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """``summary`` with ``status`` and ``warnings`` as its first keys (recomputed; summary.json shows them first).
+
+    ``status`` is :data:`STATUS_FAILED` when ``failed`` or ``diverged`` is set, :data:`STATUS_WARNING`
+    when :func:`result_warnings` finds something, else :data:`STATUS_GOOD`.
+
+    Examples
+    --------
+    >>> list(with_status({"stable_converged": True, "failed": None}))
+    ['status', 'warnings', 'stable_converged', 'failed']
+    >>> with_status({"failed": "energy residual"})["status"]
+    'failed'
+    """
+    rest = {k: v for k, v in summary.items() if k not in ("status", "warnings")}
+    warnings = result_warnings(rest)
+    if rest.get("failed") or rest.get("diverged"):
+        status = STATUS_FAILED
+    else:
+        status = STATUS_WARNING if warnings else STATUS_GOOD
+    return {"status": status, "warnings": warnings, **rest}

@@ -70,6 +70,49 @@ RUN_DEFAULTS: dict[str, Any] = {
 
 _CHOICES = {"engine": ENGINES, "start": STARTS}
 
+#: Folder under which the commands write when no ``--out`` is given (relative to the current folder).
+OUT_ROOT = Path("out")
+
+
+def pocket_label(params: Any) -> str:
+    """The pocket in a folder name: ``v<alpha>-<beta>`` (wall angles / deg) for the V pocket, ``arc``.
+
+    Examples
+    --------
+    >>> from vpocket_crb.models.parameters import BearingParams
+    >>> pocket_label(BearingParams()), pocket_label(BearingParams().replace(pocket__shape="arc"))
+    ('v40-50', 'arc')
+    """
+    pk = params.pocket
+    return "arc" if pk.shape == "arc" else f"{pk.shape}{pk.alpha_deg:g}-{pk.beta_deg:g}"
+
+
+def case_folder(params: Any, engine: str = ENGINE, thermal: bool = False) -> Path:
+    """The output folder of ``vpocket-crb case`` without ``--out``, named after the case's inputs.
+
+    ``out/case_<speed>rpm_<load>N_<pocket>[_z<rollers>]_<engine>[_thermal]``: inner-ring speed / (r/min),
+    radial load / N, the pocket (:func:`pocket_label`), the roller count when it is not the paper's, the
+    engine and ``_thermal`` for a run coupled to the thermal network.  Inputs the name does not carry
+    (step, tolerances, other parameters) are compared with those stored in the folder's summary.json
+    before it is replaced (``vpocket_crb.commands.case``).
+
+    Examples
+    --------
+    >>> from vpocket_crb.models.parameters import BearingParams
+    >>> case_folder(BearingParams()).as_posix()
+    'out/case_24000rpm_100N_v40-50_exudyn'
+    >>> p = BearingParams().replace(operating__radial_load=900.0, pocket__shape="arc", geometry__n_rollers=8)
+    >>> case_folder(p, "ode", thermal=True).as_posix()
+    'out/case_24000rpm_900N_arc_z8_ode_thermal'
+    """
+    from .parameters import BearingParams
+
+    op = params.operating
+    rollers = params.geometry.n_rollers
+    z = "" if rollers == BearingParams().geometry.n_rollers else f"_z{rollers}"
+    return OUT_ROOT / (f"case_{op.inner_speed_rpm:g}rpm_{op.radial_load:g}N_{pocket_label(params)}{z}_{engine}"
+                       + ("_thermal" if thermal else ""))
+
 
 class RunOptionError(ParameterError):
     """A run option is unknown or out of range (the message names it and where it came from)."""

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from .checks import with_status
 from .derived import derive
 from .parameters import BearingParams, ParameterError
 from .thermal import (
@@ -261,7 +262,7 @@ def run_thermal_case(params: BearingParams, tp: ThermalParams | None = None, sup
     res.warm_up_t, res.warm_up_T = warm_up(net, duration)
     res.wall_s = time.perf_counter() - t_wall
     summary.update(thermal_summary(res, supply, tp, coupling))
-    return summary, arr, model, res
+    return with_status(summary), arr, model, res
 
 
 def thermal_summary(res: ThermalResult, supply: OilSupply, tp: ThermalParams, coupling: Coupling) -> dict[str, Any]:

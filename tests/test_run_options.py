@@ -53,8 +53,8 @@ def test_examples_are_shipped():
 
 def test_quick_example_values():
     path = next(p for p in EXAMPLES if p.name == "quick.toml")
-    assert load_toml(path) == BearingParams().replace(geometry__n_rollers=6)
-    assert defaults.load_run_table(path) == {"engine": "ode", "step": 2e-6, "t_end": 0.01,
+    assert load_toml(path) == BearingParams()
+    assert defaults.load_run_table(path) == {"engine": "ode", "step": 2e-6, "t_max": 1.0,
                                             "record_period": 1e-4, "start": "balanced"}
 
 

@@ -16,7 +16,14 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "benchmark": ("benchmark", "cost per step of the model, its baselines and the default case"),
     "animate": ("animate", "GIF/MP4 or a still frame of a saved run"),
     "sensitivity": ("sensitivity", "uncertainty bands and sensitivity over the unstated parameters"),
+    "render": ("render", "PNG frames of a short run drawn by Exudyn's own renderer (needs a display)"),
 }
+
+
+def prog(name: str) -> str:
+    """The name a subcommand gives itself in its usage, examples and messages: ``vpocket-crb NAME``,
+    whether it runs as ``vpocket-crb NAME``, ``python -m vpocket_crb NAME`` or ``python scripts/...``."""
+    return f"vpocket-crb {name}"
 
 
 def _usage() -> str:

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Animate a run from its saved time series (the folder written by scripts/run_case.py).
+"""Animate a run from its saved time series (the folder written by ``vpocket-crb case``).
 
-    python scripts/run_case.py --t-end 0.005 --out /tmp/anim_run --no-plots
-    python scripts/animate.py --run /tmp/anim_run --out /tmp/anim_run/bearing.gif --frames 60
-    python scripts/animate.py --run /tmp/anim_run --still docs/figures/bearing_still.png
+    vpocket-crb case --t-end 0.005 --out out/anim --no-plots
+    vpocket-crb animate --run out/anim --out out/anim/bearing.gif --frames 60
+    vpocket-crb animate --run out/anim --still docs/figures/bearing_still.png
+    vpocket-crb animate      # the default case of `vpocket-crb case`: out/case_24000rpm_100N_v40-50_exudyn
 
 Drawn per frame: the fixed outer ring, the inner ring (with a spoke that shows its rotation),
 every roller (with a spoke that shows its spin), the cage with its V pockets (or arc pockets,
@@ -47,8 +48,10 @@ import numpy as np
 from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.patches import Circle, Polygon, Wedge
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models.safe_io import add_to_manifest, atomic_path
 
+PROG = prog("animate")
 ROOT = Path(__file__).resolve().parents[2]
 
 REQUIRED_ARRAYS = ("t", "q", "qd", "rec", "rec_columns")
@@ -91,7 +94,7 @@ def load_run(run: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Geometry
     missing = [f for f in ("summary.json", "timeseries.npz") if not (run / f).is_file()]
     if missing:
         raise RunError(f"run folder {run} is incomplete: missing {', '.join(missing)} "
-                       "(write it with scripts/run_case.py --out DIR)")
+                       "(write it with vpocket-crb case --out DIR)")
     try:
         summary = json.loads((run / "summary.json").read_text())
     except (OSError, json.JSONDecodeError) as exc:
@@ -394,9 +397,14 @@ def auto_scale(forces: np.ndarray, length_mm: float) -> tuple[float, float]:
 
 # ------------------------------------------------------------------------------------- main
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--run", type=Path, default=Path("out/default_case"),
-                    help="run folder with timeseries.npz and summary.json [out/default_case]")
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    from vpocket_crb.models.defaults import case_folder
+    from vpocket_crb.models.parameters import BearingParams
+
+    default_run = case_folder(BearingParams())  # where ``vpocket-crb case`` writes the default case
+    ap.add_argument("--run", type=Path, default=default_run,
+                    help=f"run folder with timeseries.npz and summary.json [{default_run.as_posix()}, the "
+                         "default case of vpocket-crb case]")
     ap.add_argument("--out", type=Path, help="animation file, .gif (or .mp4 where ffmpeg exists) "
                     "[RUN/animation.gif unless only --still is given]")
     ap.add_argument("--frames", type=int, default=60, help="number of frames [60]")
@@ -429,7 +437,7 @@ def select_frames(idx: np.ndarray, frames: int) -> np.ndarray:
     the window holds fewer samples (a note goes to stderr)."""
     if frames >= len(idx):
         if frames > len(idx):
-            print(f"animate.py: note: the window holds {len(idx)} samples, so {len(idx)} frames instead of "
+            print(f"{PROG}: note: the window holds {len(idx)} samples, so {len(idx)} frames instead of "
                   f"{frames}", file=sys.stderr)
         return idx
     pick = np.round(np.linspace(0, len(idx) - 1, frames)).astype(int)  # distinct: the step is >= 1
@@ -508,7 +516,7 @@ def main(argv: list[str] | None = None) -> int:
             a.out = a.run / "animation.gif"
         window_indices(arr["t"], a.t0, a.t1)  # window errors before anything is written
     except RunError as exc:
-        print(f"animate.py: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     written = render(a, summary, arr, geo)
     for path in written:

@@ -3,9 +3,9 @@
 and the hand-written ODE, the end-to-end default case against the long reference, and the
 full paper study (measured in the non-quick mode, estimated from per-case costs in both).
 
-    python scripts/benchmark.py --out out/benchmark            # per-step rounds, default case, full study
-    python scripts/benchmark.py --out out/benchmark --no-study # the same without the study run
-    python scripts/benchmark.py --out out/benchmark --quick    # fewer, shorter rounds; no study run
+    vpocket-crb benchmark --out out/benchmark            # per-step rounds, default case, full study
+    vpocket-crb benchmark --out out/benchmark --no-study # the same without the study run
+    vpocket-crb benchmark --out out/benchmark --quick    # fewer, shorter rounds; no study run
 
 Per-step costs are measured in alternating rounds in this one process (the machines are
 noisy: ratios from one run, best round of each), on the default bearing (26 rollers,
@@ -49,10 +49,12 @@ import sys
 import time
 from pathlib import Path
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP
 from vpocket_crb.models.parameters import BearingParams
 from vpocket_crb.models.safe_io import atomic_write_text
 
+PROG = prog("benchmark")
 ROOT = Path(__file__).resolve().parents[2]
 
 REFERENCE = ROOT / "docs" / "data" / "reference_default.json"
@@ -411,7 +413,7 @@ def render_cost_doc(doc: str, before: dict, after: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=Path("out/benchmark"))
     ap.add_argument("--quick", action="store_true", help="fewer and shorter rounds, no study run")
     ap.add_argument("--no-study", action="store_true", help="do not run the full study (it is still estimated)")
@@ -422,7 +424,7 @@ def main(argv: list[str] | None = None) -> int:
     n = a.steps or (5000 if a.quick else 20000)
     rounds = a.rounds or (2 if a.quick else 3)
     if n < 100 or rounds < 1 or not a.step > 0:
-        print("benchmark.py: error: need --steps >= 100, --rounds >= 1, --step > 0", file=sys.stderr)
+        print(f"{PROG}: error: need --steps >= 100, --rounds >= 1, --step > 0", file=sys.stderr)
         return 2
     a.out.mkdir(parents=True, exist_ok=True)
     funcs = {"model": time_model, "model_sensors": time_model_sensors, "bodies_only": _floor("bodies_only"),

@@ -1,19 +1,25 @@
 #!/usr/bin/env python3
 """Run one operating point of the bearing and write summary, time series and figures.
 
-    python scripts/run_case.py                        # the paper's optimised bearing, 24000 r/min, 100 N
-    python scripts/run_case.py --speed 12000 --load 900 --pocket arc --out out/arc
-    python scripts/run_case.py --rollers 8 --t-end 0.01 --out out/quick
+    vpocket-crb case                        # the paper's optimised bearing, 24000 r/min, 100 N
+    vpocket-crb case --speed 12000 --load 900 --pocket arc --out out/arc
+    vpocket-crb case --rollers 8 --t-end 0.01 --out out/quick
 
 Without --t-end the run stops when the standard errors of the stable-stage means of the total
 dissipated power and the cage speed are below --tol of the means (docs/model.md §10.1), or at
 --t-max, where a case that has not got there is reported as not converged.
-Exit codes: 0 a good result; 1 a run that failed (diverged, or a self-check such as the energy
-audit beyond its limit; see docs/input_checks.md); 2 bad input (a message naming the option,
-nothing written); 130 interrupted (Ctrl-C, nothing half-written).
---out must be a new folder, an empty one or an earlier output of this program (never the
-current folder, home or a folder holding other files); an earlier output is replaced in one
-rename, and never by a failed run.
+Exit codes: 0 a good result; 3 a result written but not good (the stable stage has not converged,
+the balanced start was not accepted, or the thermal loop has not converged: a warning on stderr
+says what to do, and summary.json begins with "status": "warning" and the warnings); 1 a run that
+failed (diverged, or a self-check such as the energy audit beyond its limit); 2 bad input (a
+message naming the option, nothing written); 130 interrupted (Ctrl-C, nothing half-written).
+See docs/input_checks.md.
+Without --out the results go to a folder named after the inputs,
+out/case_<speed>rpm_<load>N_<pocket>[_z<rollers>]_<engine>[_thermal] (the defaults:
+out/case_24000rpm_100N_v40-50_exudyn); a run refuses to replace such a folder when it holds a case
+of other inputs (step, tolerance, parameter file, ...).  --out must be a new folder, an empty one
+or an earlier output of this program (never the current folder, home or a folder holding other
+files); an earlier output is replaced in one rename, and never by a failed run.
 """
 
 from __future__ import annotations
@@ -23,16 +29,17 @@ import os
 import sys
 from pathlib import Path
 
+from vpocket_crb.cli import prog
 from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs
 from vpocket_crb.models import defaults, interrupt
 from vpocket_crb.models.parameters import BearingParams, ParameterError, load_toml
 
-PROG = "run_case.py"
+PROG = prog("case")
 D = defaults.RUN_DEFAULTS
 
 
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--speed", type=float, help="inner ring speed / (r/min) [default 24000]")
     ap.add_argument("--load", type=float, help="radial load / N [default 100]")
     ap.add_argument("--pocket", choices=["v", "arc"], help="pocket shape [default v]")
@@ -59,7 +66,8 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--sensor-files", action="store_true",
                     help="also write the Exudyn sensors (contact forces, sliding speeds, body speeds; "
                          "models/sensors.py) as Exudyn sensor files under OUT/sensors/ (engine exudyn)")
-    ap.add_argument("--out", default="out/default_case", help="output folder (new, empty or an earlier output)")
+    ap.add_argument("--out", help="output folder (new, empty or an earlier output) [named after the inputs: "
+                                  f"{defaults.case_folder(BearingParams()).as_posix()} for the defaults]")
     ap.add_argument("--no-plots", action="store_true", help="skip the figures")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     add_thermal_arguments(ap)
@@ -129,7 +137,68 @@ def check_inputs(a: argparse.Namespace) -> tuple[BearingParams, Path]:
     except ParameterError as exc:
         src = f" (from --params {a.params})" if a.params else ""
         raise ParameterError(f"{exc}{src}") from None
+    if a.out is None:
+        a.out = defaults.case_folder(params, a.engine, thermal=a.thermal).as_posix()
+        out = check_output_folder(a.out, option="the default output folder", kind="case")
+        _check_same_inputs(out, case_inputs(a, params))
+        return params, out
     return params, check_output_folder(a.out, option="--out", kind="case")
+
+
+def case_inputs(a: argparse.Namespace, params: BearingParams) -> dict:
+    """The inputs behind a case as stored in its summary.json (``case_inputs``): the full parameter set, the
+    resolved run options and the thermal options, JSON-normalised."""
+    import json
+
+    from vpocket_crb.models.safe_io import strict_json
+
+    thermal = None
+    if a.thermal:
+        thermal = {"oil_flow": a.oil_flow, "oil_inlet_temp": a.oil_inlet_temp, "ambient_temp": a.ambient_temp,
+                   "oil_supply": a.oil_supply, "viscosity_law": a.viscosity_law,
+                   "thermal_table": _thermal_table(a.params)}
+    return json.loads(strict_json({"parameters": params.to_dict(), "run_options": {k: getattr(a, k) for k in D},
+                                   "thermal": thermal}))
+
+
+def _thermal_table(path: Path | None) -> dict | None:
+    from vpocket_crb.models.parameters import read_toml
+
+    return read_toml(path).get("thermal") if path is not None else None
+
+
+def _check_same_inputs(out: Path, inputs: dict) -> None:
+    """Refuse (ParameterError) to replace the default folder ``out`` when it holds a case of other inputs."""
+    import json
+
+    from vpocket_crb.models.safe_io import read_manifest
+
+    if read_manifest(out) is None:
+        return  # new or empty: check_output_folder has refused anything else
+    try:
+        stored = json.loads((out / "summary.json").read_text(encoding="utf-8")).get("case_inputs")
+    except (OSError, ValueError, AttributeError):
+        stored = None
+    if stored == inputs:
+        return
+    if not isinstance(stored, dict):
+        diff = "its inputs are not recorded"
+    else:
+        diff = ", ".join(_differences(stored, inputs)[:4]) or "its inputs differ"
+    raise ParameterError(f"the default output folder {out} holds a case of other inputs ({diff}); it is not "
+                         "replaced: give --out for this case, or remove that folder")
+
+
+def _differences(old: dict, new: dict, prefix: str = "") -> list[str]:
+    """``key: old -> new`` for every leaf that differs between two nested dicts."""
+    out = []
+    for k in sorted(set(old) | set(new), key=str):
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += _differences(a, b, f"{prefix}{k}.")
+        elif a != b:
+            out.append(f"{prefix}{k}: {a!r} -> {b!r}")
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -154,8 +223,9 @@ def _main(argv: list[str] | None) -> int:
     except ParameterError as exc:
         return _fail(str(exc), 2)
 
+    inputs = case_inputs(a, params)
     if thermal is not None:
-        return run_thermal(a, params, out, *thermal)
+        return run_thermal(a, params, out, *thermal, inputs=inputs)
 
     print(f"running {a.engine}: {params.operating.inner_speed_rpm:.0f} r/min, {params.operating.radial_load:g} N, "
           f"{params.pocket.shape} pocket (alpha {params.pocket.alpha_deg:g}, beta {params.pocket.beta_deg:g} deg), "
@@ -168,7 +238,7 @@ def _main(argv: list[str] | None) -> int:
         out.parent.mkdir(parents=True, exist_ok=True)
         sensor_dir = Path(tempfile.mkdtemp(prefix=".tmp_sensors_", dir=out.parent))
     try:
-        return _run(a, params, out, sensor_dir)
+        return _run(a, params, out, sensor_dir, inputs)
     finally:
         if sensor_dir is not None and sensor_dir.exists():
             import shutil
@@ -176,8 +246,9 @@ def _main(argv: list[str] | None) -> int:
             shutil.rmtree(sensor_dir, ignore_errors=True)  # the temporary folder this run made, if still there
 
 
-def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Path | None) -> int:
+def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Path | None, inputs: dict) -> int:
     from vpocket_crb.models.case import holds_good_result, run_case, write_outputs
+    from vpocket_crb.models.checks import EXIT_FAILED, with_status
     from vpocket_crb.models.safe_io import OutputPathError, strict_json
 
     def keep_or_write(summary: dict, arr: dict, what: str) -> None:
@@ -212,12 +283,13 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
             from vpocket_crb.models.provenance import provenance
 
             summary["provenance"] = provenance({k: getattr(a, k) for k in D}, params)
-            keep_or_write(summary, arr, "diverged")
-        return 1
+            keep_or_write(with_status({**summary, "case_inputs": inputs}), arr, "diverged")
+        return EXIT_FAILED
+    summary = with_status({**summary, "case_inputs": inputs})
     if summary.get("failed"):
         print(f"{PROG}: the run failed a self-check: {summary['failed']}", file=sys.stderr)
         keep_or_write(summary, arr, "failed")
-        return 1
+        return EXIT_FAILED
     try:
         write_outputs(out, summary, arr, params, plots=not a.no_plots, sensor_dir=sensor_dir)
     except OutputPathError as exc:
@@ -225,16 +297,25 @@ def _run(a: argparse.Namespace, params: BearingParams, out: Path, sensor_dir: Pa
     except OSError as exc:
         return _fail(f"could not write the results into {a.out}: {exc}", 1)
     s = summary
-    print(strict_json({k: s[k] for k in ("stable_window_s", "stable_converged", "power_loss_W", "dissipated_power_W",
-                                         "dissipated_power_W_se", "drive_power_W", "energy_residual",
-                                         "cage_speed_rad_s", "cage_speed_rad_s_se", "cage_slip",
+    print(strict_json({k: s[k] for k in ("status", "stable_window_s", "stable_converged", "power_loss_W",
+                                         "dissipated_power_W", "dissipated_power_W_se", "drive_power_W",
+                                         "energy_residual", "cage_speed_rad_s", "cage_speed_rad_s_se", "cage_slip",
                                          "steps", "wall_s", "ms_per_step")}))
-    if not s["stable_converged"]:
-        print(f"{PROG}: warning: the stable stage has NOT converged ({s['stable_stage']['reason']}); "
-              f"the means are those of {s['stable_window_s'][0]:.4g}-{s['stable_window_s'][1]:.4g} s with the "
-              "standard errors above", file=sys.stderr)
-    print(f"results in {a.out}/", file=sys.stderr)
-    return 0
+    print(f"results in {out}/", file=sys.stderr)
+    return report_status(s, out)
+
+
+def report_status(summary: dict, out: Path) -> int:
+    """Print the summary's warnings on stderr and return the exit code of its ``status``."""
+    from vpocket_crb.models.checks import EXIT_GOOD, EXIT_WARNING, STATUS_GOOD
+
+    for w in summary["warnings"]:
+        print(f"{PROG}: warning: {w}", file=sys.stderr)
+    if summary["status"] == STATUS_GOOD:
+        return EXIT_GOOD
+    print(f"{PROG}: the result in {out} is NOT a good result (\"status\": \"{summary['status']}\" in its "
+          f"summary.json; exit code {EXIT_WARNING})", file=sys.stderr)
+    return EXIT_WARNING
 
 
 if __name__ == "__main__":

@@ -7,7 +7,10 @@ import dataclasses
 import sys
 from pathlib import Path
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models.parameters import BearingParams, ParameterError
+
+PROG = prog("case")
 
 
 def add_thermal_arguments(ap: argparse.ArgumentParser) -> None:
@@ -40,10 +43,14 @@ def thermal_inputs(a: argparse.Namespace) -> tuple | None:
 
 
 def run_thermal(a: argparse.Namespace, params: BearingParams, out: Path, tp: object, supply: object,
-                coupling: object) -> int:
+                coupling: object, inputs: dict | None = None) -> int:
     """The coupled run; its outputs go into ``out`` (checked by the case command) in one atomic folder
-    swap, and a run that failed a self-check is reported as failed (exit 1) without replacing anything."""
+    swap, and a run that failed a self-check is reported as failed (exit 1) without replacing anything;
+    a result that is not good (``status`` "warning") is written and reported with exit 3.  ``inputs``:
+    the case's inputs, stored as summary.json's ``case_inputs``."""
+    from vpocket_crb.commands.case import report_status
     from vpocket_crb.models.case import write_outputs
+    from vpocket_crb.models.checks import with_status
     from vpocket_crb.models.safe_io import strict_json
     from vpocket_crb.models.thermal_coupling import run_thermal_case
     from vpocket_crb.models.thermal_plots import write_thermal_outputs
@@ -54,17 +61,19 @@ def run_thermal(a: argparse.Namespace, params: BearingParams, out: Path, tp: obj
             engine=a.engine, step=a.step, t_end=a.t_end, t_max=a.t_max, record_period=a.record_period,
             speed_fraction=a.speed_fraction, tol=a.tol, progress=not a.quiet, start=a.start)
     except RuntimeError as err:
-        print(f"run_case.py: the thermal run failed: {err}", file=sys.stderr)
+        print(f"{PROG}: the thermal run failed: {err}", file=sys.stderr)
         return 1
     if summary.get("failed"):
-        print(f"run_case.py: the thermal run failed a self-check: {summary['failed']}; nothing was written",
+        print(f"{PROG}: the thermal run failed a self-check: {summary['failed']}; nothing was written",
               file=sys.stderr)
         return 1
+    summary = with_status({**summary, "case_inputs": inputs})
     write_outputs(out, summary, arr, res.params, plots=not a.no_plots,
                   extra=lambda folder: write_thermal_outputs(folder, res, plots=not a.no_plots))
-    print(strict_json({k: summary[k] for k in ("temperatures_C", "thermal_balance_residual", "thermal_iterations",
-                                               "thermal_converged", "viscosity", "dissipated_power_W")}))
+    print(strict_json({k: summary[k] for k in ("status", "temperatures_C", "thermal_balance_residual",
+                                               "thermal_iterations", "thermal_converged", "viscosity",
+                                               "dissipated_power_W")}))
     print(f"results in {out}/", file=sys.stderr)
-    return 0
+    return report_status(summary, out)
 
 

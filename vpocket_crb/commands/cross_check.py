@@ -1,7 +1,7 @@
 """Cross-check the Exudyn model against the independent hand-written ODE (models.ode_model).
 
-    python scripts/cross_check.py --out DIR [--speed RPM --load N --pocket v|arc --alpha DEG
-                                  --beta DEG --rollers Z --horizon S --step H --speed-fraction F]
+    vpocket-crb cross-check --out DIR [--speed RPM --load N --pocket v|arc --alpha DEG
+                              --beta DEG --rollers Z --horizon S --step H --speed-fraction F]
 
 Both engines start from the same initial state and integrate the same case with RK4 at the
 same fixed step; DIR/cross_check.json gets the largest relative trajectory differences, the
@@ -20,11 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models.defaults import MODEL_RECORD_PERIOD
 from vpocket_crb.models.ode_model import ACC_NAMES, R_FN_IN, R_FN_OUT, R_FN_WALL, R_FT_WALL, R_U_WALL, OdeBearing
 from vpocket_crb.models.parameters import BearingParams, ParameterError
 from vpocket_crb.models.safe_io import atomic_write_text, strict_json
 
+PROG = prog("cross-check")
 ROOT = Path(__file__).resolve().parents[2]
 
 # Both engines evaluate the same laws with the same RK4 at the same step: what separates them
@@ -137,7 +139,7 @@ def plot(path: Path, ode: dict[str, np.ndarray], exu: dict[str, np.ndarray], z: 
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--speed", type=float, default=None, help="inner ring speed, r/min (default 24000)")
     ap.add_argument("--load", type=float, default=None, help="radial load, N (default 100)")
@@ -192,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         wall_ode = ode.run(args.horizon)
         wall_exu = exu.run(args.horizon)
     except RuntimeError as exc:
-        print(f"cross_check: a run diverged: {exc}", file=sys.stderr)
+        print(f"{PROG}: a run diverged: {exc}", file=sys.stderr)
         return 1
     a, b = ode.recording.arrays(), exu.recording.arrays()
     shape = params.pocket.shape

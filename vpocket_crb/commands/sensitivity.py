@@ -22,11 +22,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models import uncertainty as uq
 from vpocket_crb.models.defaults import STUDY_ENGINE
 from vpocket_crb.models.parameters import ParameterError
 
-PROG = "vpocket-crb sensitivity"
+PROG = prog("sensitivity")
 
 
 def parse(argv: list[str] | None) -> argparse.Namespace:

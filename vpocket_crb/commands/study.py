@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Run the paper's parameter studies (sections 3.3-4) and plot them from their CSVs.
 
-    python scripts/run_study.py speed --out out/study        # Fig. 6, 9, 12: 16 V + arc, 12000-24000 r/min, 100 N
-    python scripts/run_study.py load --out out/study         # Fig. 7, 10: 16 V + arc, 100-900 N, 24000 r/min
-    python scripts/run_study.py orthogonal --out out/study   # Tables 5, 6, Fig. 8: L16 at 100 and 900 N, 24000 r/min
-    python scripts/run_study.py v_vs_arc --out out/study     # Fig. 9-12: optimised V (40, 50 deg) vs arc pocket
-    python scripts/run_study.py all --out out/study --scheduler tcp://127.0.0.1:8786
-    python scripts/run_study.py orthogonal --out out/smoke --quick --engine ode
-    python scripts/run_study.py early --out out/study          # Table 5's early window: L16 at 100 N, mean over
+    vpocket-crb study speed --out out/study        # Fig. 6, 9, 12: 16 V + arc, 12000-24000 r/min, 100 N
+    vpocket-crb study load --out out/study         # Fig. 7, 10: 16 V + arc, 100-900 N, 24000 r/min
+    vpocket-crb study orthogonal --out out/study   # Tables 5, 6, Fig. 8: L16 at 100 and 900 N, 24000 r/min
+    vpocket-crb study v_vs_arc --out out/study     # Fig. 9-12: optimised V (40, 50 deg) vs arc pocket
+    vpocket-crb study all --out out/study --scheduler tcp://127.0.0.1:8786
+    vpocket-crb study orthogonal --out out/smoke --quick --engine ode
+    vpocket-crb study early --out out/study          # Table 5's early window: L16 at 100 N, mean over
                                                                # 0.05-0.1 s from the epicyclic start (a transient)
-    python scripts/run_study.py plot --out out/study           # only regenerate the figures from the CSVs
+    vpocket-crb study plot --out out/study           # only regenerate the figures from the CSVs
 
 Every finished case is written at once to DIR/cases/<case_id>.json; running the same command again
 resumes (finished cases are skipped).  At the end DIR/<study>.csv and the figures in DIR/figures/ are
@@ -32,6 +32,7 @@ import math
 import sys
 from pathlib import Path
 
+from vpocket_crb.cli import prog
 from vpocket_crb.models import interrupt
 from vpocket_crb.models import study as st
 from vpocket_crb.models.parameters import ParameterError
@@ -39,6 +40,7 @@ from vpocket_crb.models.parameters import ParameterError
 STUDIES = ("speed", "load", "orthogonal", "v_vs_arc", "all", "early")
 EARLY_SUBDIR = "early_window"  # its cases differ from the stable-stage ones only in run options
 EARLY_RUN_OPTIONS = {"start": "epicyclic", "t_end": 0.1}  # a spin-down: MSER puts the window at 0.05-0.1 s
+PROG = prog("study")
 QUICK_ROLLERS = 6
 QUICK_T_MAX = 4.0e-3
 QUICK_SPEEDS = (12000.0, 24000.0)
@@ -47,7 +49,7 @@ QUICK_POCKETS = (st.OPTIMISED_V, ("v", 70.0, 70.0), st.ARC)
 
 
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", choices=STUDIES + ("plot",), help="study to run, or 'plot' to redraw the figures")
     ap.add_argument("--out", required=True, help="output folder (cases/, <study>.csv, figures/)")
     ap.add_argument("--workers", type=int, help="local worker processes [default: os.cpu_count()]")
@@ -112,9 +114,6 @@ def _plot(out: Path) -> list[Path]:
     from vpocket_crb.models.study_plots import plot_all
 
     return plot_all(out)
-
-
-PROG = "run_study.py"
 
 
 def main(argv: list[str] | None = None) -> int:
