@@ -23,8 +23,9 @@ def _animate() -> ModuleType:
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("anim") / "run"
-    subprocess.run([sys.executable, str(ROOT / "scripts" / "run_case.py"), "--rollers", "6", "--t-end", "0.001",
-                    "--out", str(out), "--no-plots", "--quiet"], check=True, cwd=ROOT, capture_output=True)
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "run_case.py"), "--rollers", "6", "--t-end", "0.001",
+                        "--out", str(out), "--no-plots", "--quiet"], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 3, r.stderr  # written, but 1 ms is no converged stable stage: exit 3
     assert (out / "timeseries.npz").is_file() and (out / "summary.json").is_file()
     return out
 

@@ -14,6 +14,7 @@ import pytest
 
 MODULES = (
     "vpocket_crb.contact_callbacks.laws",
+    "vpocket_crb.models.checks",
     "vpocket_crb.models.defaults",
     "vpocket_crb.models.derived",
     "vpocket_crb.models.orthogonal",

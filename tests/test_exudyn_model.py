@@ -190,9 +190,11 @@ def test_run_case_writes_outputs(tmp_path):
     out = tmp_path / "case"
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "run_case.py"), "--rollers", "8", "--t-end", "0.002",
                         "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 3, r.stderr  # 2 ms at a fixed --t-end: written, but not converged
+    assert "warning: the stable stage has not converged within --t-end 0.002 s" in r.stderr
     import json
     s = json.loads((out / "summary.json").read_text())
+    assert list(s)[:2] == ["status", "warnings"] and s["status"] == "warning"
     for key in ("inputs", "derived", "stable_window_s", "power_loss_W", "dissipated_power_W", "drive_power_W",
                 "energy_residual", "cage_speed_rad_s", "cage_slip", "roller_mean_force_N",
                 "pocket_wall_max_force_N", "steps", "step_s", "wall_s"):

@@ -172,7 +172,7 @@ def test_summary_power_from_sensor_files_within_sampling_error(tmp_path):
 
     out = tmp_path / "case"
     assert main(["--t-end", "0.012", "--start", "epicyclic", "--sensor-files", "--no-plots", "--quiet",
-                 "--out", str(out)]) == 0
+                 "--out", str(out)]) == 3  # 12 ms at a fixed --t-end: written, not converged
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case"]  # the temporary sensor folder moved in
     s = json.loads((out / "summary.json").read_text())
     acc, sens, se = s["power_loss_W"], s["power_loss_from_sensors_W"], s["power_loss_from_sensors_sampling_se_W"]

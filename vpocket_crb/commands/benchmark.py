@@ -23,7 +23,7 @@ of the two; the ratios ``ratio_*`` are formed from it):
      ObjectContactSphereSphere at the raceways and no Python per step;
   4. the hand-written ODE (models/ode_model.py);
   5. model and ODE on the arc pocket (for the study estimate).
-Then the default case end to end, as a user types it (`python scripts/run_case.py`), in
+Then the default case end to end, as a user types it (the README's `scripts/run_case.py`), in
 a subprocess, three times (the fastest reported, all kept): its wall time, its peak resident
 memory and its stable-stage powers against docs/data/reference_default.json (two 5 s runs from
 above and below, scripts/reference_run.py).

@@ -139,7 +139,7 @@ def plot(path: Path, ode: dict[str, np.ndarray], exu: dict[str, np.ndarray], z: 
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--speed", type=float, default=None, help="inner ring speed, r/min (default 24000)")
     ap.add_argument("--load", type=float, default=None, help="radial load, N (default 100)")
