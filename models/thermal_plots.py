@@ -6,6 +6,8 @@ import csv
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .thermal import NODES, Network, SteadyState
 
 # schematic positions: a radial section, ambient side up, shaft down, oil to the left
@@ -15,47 +17,112 @@ LAYOUT = {"ambient": (1.6, 6.0), "housing": (0.0, 5.0), "outer_ring": (0.0, 4.0)
 SHAFT_AMBIENT = (2.6, 1.0)  # the ambient boundary drawn a second time beside the shaft
 
 
-def network_figure(path: Path, net: Network, ss: SteadyState, title: str = "") -> None:
-    """The network: nodes with their temperatures, edges with their heat flows (arrow = direction)."""
+#: Heat-flow arrows and their labels; the oil stream (a flow of oil, not of heat) in its own colour.
+HEAT_COLOR = "tab:red"
+STREAM_COLOR = "tab:blue"
+STREAM_EDGE = "oil-oil_stream"
+#: Sideways offset / data units of the two parallel housing-ambient paths (both end on both boxes).
+PARALLEL_OFFSET = 0.09
+#: Distance / data units of a flow label from its arrow, at the arrow's middle.
+LABEL_OFFSET = 0.12
+#: Where along its drawn arrow (fraction of its length from the tail) a label sits, where the middle is crowded.
+LABEL_AT = {"outer_ring-oil": 0.72}
+#: Arrow ends clear of the node boxes / points.
+SHRINK = 24
+
+
+def operating_title(params: Any) -> str:
+    """The operating point of a thermal run as its figures' titles show it."""
+    op, pk, oil = params.operating, params.pocket, params.lubricant
+    pocket = f"V pocket {pk.alpha_deg:g}/{pk.beta_deg:g} deg" if pk.shape == "v" else "arc pocket"
+    return (f"{op.inner_speed_rpm:.0f} r/min, {op.radial_load:g} N, {pocket}, "
+            f"{params.geometry.n_rollers} rollers (film {oil.temperature_C:.1f} °C)")
+
+
+def _label_place(xa: float, ya: float, xb: float, yb: float, side: float = 1.0, at: float = 0.5
+                 ) -> tuple[float, float, str, str]:
+    """Position and alignment of a label beside the arrow a -> b at the fraction ``at`` of its length,
+    on the side ``side`` (+1: the normal turned to point right or up), never on the line."""
+    dx, dy = xb - xa, yb - ya
+    length = float(np.hypot(dx, dy)) or 1.0
+    nx, ny = -dy / length, dx / length
+    if nx < 0 or (nx == 0 and ny < 0):
+        nx, ny = -nx, -ny
+    nx, ny = side * nx, side * ny
+    ha = "left" if nx > 0.3 else ("right" if nx < -0.3 else "center")
+    va = "bottom" if ny > 0.3 else ("top" if ny < -0.3 else "center")
+    return xa + at * dx + LABEL_OFFSET * nx, ya + at * dy + LABEL_OFFSET * ny, ha, va
+
+
+def draw_network(net: Network, ss: SteadyState, title: str = "") -> Any:
+    """The network as a matplotlib Figure: nodes with their temperatures (text gid ``node``), heat flows
+    as red arrows from the warmer to the colder side with their labels (gid ``flow``), the oil stream
+    as a blue arrow from the inlet to the oil with the heat it carries away (gid ``stream``)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
     fig, ax = plt.subplots(figsize=(8.5, 7.0))
     temps = {**ss.temperatures_C, **net.boundaries}
-    used = set()
+    parallel: dict[tuple[str, str], int] = {}
     for e in net.edges:
         (xa, ya) = LAYOUT[e.a]
         (xb, yb) = SHAFT_AMBIENT if e.name == "shaft-ambient" else LAYOUT[e.b]
         q = ss.heat_flow_W[e.name]
-        if q < 0:
+        stream = e.name == STREAM_EDGE
+        if stream or q < 0:  # the stream runs from the inlet into the oil; heat from warm to cold
             (xa, ya), (xb, yb) = (xb, yb), (xa, ya)
-        key = (e.a, e.b)
-        off = 0.35 if key in used else 0.0  # the two housing-ambient paths side by side
-        used.add(key)
-        ax.annotate("", xy=(xb + off, yb), xytext=(xa + off, ya),
-                    arrowprops={"arrowstyle": "-|>", "color": "tab:red", "lw": 1.0 + 2.0 * min(abs(q) / 200.0, 1.5),
-                                "shrinkA": 22, "shrinkB": 22})
-        label = {"housing-ambient_convection": "conv.", "housing-ambient_radiation": "rad.",
-                 "oil-oil_stream": "oil stream"}.get(e.name, "")
-        frac = 0.5 if not e.name.startswith("housing") else (0.35 if off else 0.65)
-        ax.text(xa + frac * (xb - xa) + off + 0.08, ya + frac * (yb - ya), f"{abs(q):.1f} W {label}".strip(),
-                fontsize=8, color="tab:red")
+        k = parallel.get((e.a, e.b), 0)
+        parallel[(e.a, e.b)] = k + 1
+        side = 1.0
+        if e.name.startswith("housing-ambient"):  # two paths side by side, each from box to box
+            side = -1.0 if k == 0 else 1.0
+            length = float(np.hypot(xb - xa, yb - ya))
+            nx, ny = -(yb - ya) / length, (xb - xa) / length
+            if nx < 0:
+                nx, ny = -nx, -ny
+            xa, ya, xb, yb = (xa + side * PARALLEL_OFFSET * nx, ya + side * PARALLEL_OFFSET * ny,
+                              xb + side * PARALLEL_OFFSET * nx, yb + side * PARALLEL_OFFSET * ny)
+        color = STREAM_COLOR if stream else HEAT_COLOR
+        ax.annotate("", xy=(xb, yb), xytext=(xa, ya), gid="stream" if stream else "flow-arrow",
+                    arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.0 + 2.0 * min(abs(q) / 200.0, 1.5),
+                                "shrinkA": SHRINK, "shrinkB": SHRINK})
+        if stream:
+            text = f"oil stream\ncarries\n{abs(q):.1f} W\naway"
+            side = -1.0  # left of the vertical stream, away from the cage's arrow
+        else:
+            kind = {"housing-ambient_convection": " conv.", "housing-ambient_radiation": " rad."}.get(e.name, "")
+            text = f"{abs(q):.1f} W{kind}"
+        x, y, ha, va = _label_place(xa, ya, xb, yb, side, LABEL_AT.get(e.name, 0.5))
+        ax.text(x, y, text, ha=ha, va=va, fontsize=8, color=color, gid="flow", zorder=4,
+                bbox={"boxstyle": "square,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.8})
     x, y = SHAFT_AMBIENT
-    ax.text(x, y, f"ambient\n{net.boundaries['ambient']:.1f} °C", ha="center", va="center", fontsize=9,
+    ax.text(x, y, f"ambient\n{net.boundaries['ambient']:.1f} °C", ha="center", va="center", fontsize=9, gid="node",
             bbox={"boxstyle": "round", "fc": "lightgrey", "ec": "k"})
     for name, (x, y) in LAYOUT.items():
         src = ss.sources_W.get(name, 0.0)
         boundary = name not in NODES
         text = f"{name}\n{temps[name]:.1f} °C" + (f"\n+{src:.0f} W" if src > 0 else "")
-        ax.text(x, y, text, ha="center", va="center", fontsize=9,
+        ax.text(x, y, text, ha="center", va="center", fontsize=9, gid="node",
                 bbox={"boxstyle": "round", "fc": "lightgrey" if boundary else "lightyellow", "ec": "k"})
+    ax.legend(handles=[Line2D([], [], color=HEAT_COLOR, lw=2, label="heat flow / W (warm -> cold)"),
+                       Line2D([], [], color=STREAM_COLOR, lw=2, label="oil stream (inlet -> oil)")],
+              loc="lower left", fontsize=8)
     ax.set_xlim(-3.6, 3.6)
     ax.set_ylim(0.3, 6.6)
     ax.axis("off")
     ax.set_title(title or f"thermal network: steady temperatures and heat flows "
                           f"(balance residual {ss.balance_residual:.1e})", fontsize=10)
     fig.tight_layout()
+    return fig
+
+
+def network_figure(path: Path, net: Network, ss: SteadyState, title: str = "") -> None:
+    """Write :func:`draw_network`'s figure to ``path``."""
+    import matplotlib.pyplot as plt
+
+    fig = draw_network(net, ss, title)
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
@@ -87,5 +154,9 @@ def write_thermal_outputs(out: str | Path, res: Any, plots: bool = True) -> None
         for k, tk in enumerate(res.warm_up_t):
             w.writerow([f"{tk:.6g}"] + [f"{v:.6g}" for v in res.warm_up_T[k]])
     if plots:
-        network_figure(out / "thermal_network.png", res.network, res.steady)
-        warm_up_figure(out / "thermal_warmup.png", res.warm_up_t, res.warm_up_T)
+        point = operating_title(res.params)
+        network_figure(out / "thermal_network.png", res.network, res.steady,
+                       f"thermal network: steady temperatures and heat flows (balance residual "
+                       f"{res.steady.balance_residual:.1e})\n{point}")
+        warm_up_figure(out / "thermal_warmup.png", res.warm_up_t, res.warm_up_T,
+                       f"warm-up from ambient at constant heat sources\n{point}")
