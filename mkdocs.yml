@@ -6,6 +6,7 @@ strict: true
 
 theme:
   name: material
+  font: false  # the system fonts: no request to a font service
   features:
     - navigation.sections
     - navigation.top
@@ -27,13 +28,13 @@ nav:
   - Test quality: test_quality.md
   - Tutorial:
       - The steps: tutorial.md
-      - "Notebook 1: one roller": notebooks/step1_one_roller.py
-      - "Notebook 2: traction": notebooks/step2_traction.py
-      - "Notebook 3: all rollers": notebooks/step3_all_rollers.py
-      - "Notebook 3b: one pocket wall": notebooks/step3b_pocket_wall.py
-      - "Notebook 4: cage pockets": notebooks/step4_cage_pockets.py
-      - "Notebook 5: guide land": notebooks/step5_guide_land.py
-      - "Notebook 6: power loss": notebooks/step6_power_loss.py
+      - "Notebook 1: one roller": notebooks/step1_one_roller.ipynb
+      - "Notebook 2: traction": notebooks/step2_traction.ipynb
+      - "Notebook 3: all rollers": notebooks/step3_all_rollers.ipynb
+      - "Notebook 3b: one pocket wall": notebooks/step3b_pocket_wall.ipynb
+      - "Notebook 4: cage pockets": notebooks/step4_cage_pockets.ipynb
+      - "Notebook 5: guide land": notebooks/step5_guide_land.ipynb
+      - "Notebook 6: power loss": notebooks/step6_power_loss.ipynb
   - API reference: api.md
 
 validation:
@@ -52,17 +53,22 @@ markdown_extensions:
   - pymdownx.superfences
   - pymdownx.highlight
 
+# The maths renderer is bundled (MathJax 3.2.2 from its npm package, Apache-2.0, with its licence beside
+# it): the site renders its equations without a network, like its search and its fonts (font: false).
 extra_javascript:
   - javascripts/mathjax.js
-  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+  - javascripts/vendor/mathjax/tex-svg-full.js
 
 hooks:
   - scripts/mkdocs_hooks.py
 
 plugins:
   - search
+  # the tutorial's notebooks as run: docs/notebooks/*.ipynb, executed with their outputs by
+  # scripts/tutorial/make_notebooks.py --execute --out docs/notebooks (tests/test_notebooks.py keeps their
+  # cells equal to the step scripts'); not executed again at build
   - mkdocs-jupyter:
-      include: ["*/notebooks/step*.py"]
+      include: ["notebooks/step*.ipynb"]
       execute: false
       include_source: true
       cache: false

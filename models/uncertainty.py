@@ -15,6 +15,8 @@ Methods (SALib, Herman & Usher 2017, J. Open Source Softw. 2(9) 97):
   correction of Tissot & Prieur 2012) estimate the share of the output variance each parameter explains
   from one Latin hypercube sample of any size, the same sample that gives the 5-95 % bands.
 
+Examples
+--------
 >>> spec = load_spec()
 >>> [p.name for p in spec][:3]
 ['traction_scale', 'traction_decay', 'pocket_film_fill']

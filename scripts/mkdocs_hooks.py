@@ -1,15 +1,14 @@
-"""MkDocs hooks (mkdocs.yml): the tutorial's notebooks and the API reference, without copies under docs/.
+"""MkDocs hook (mkdocs.yml): the API reference, without copies of the sources under docs/.
 
-Notebooks: the step scripts in ``scripts/tutorial/`` are jupytext py:percent files, one source for
-the script and the notebook; each is added to the site as ``notebooks/<step>.py``, before the
-mkdocs-jupyter plugin renders such files as notebook pages.
+(The tutorial's notebooks are docs/notebooks/*.ipynb, executed with their outputs by
+``scripts/tutorial/make_notebooks.py --execute``; mkdocs-jupyter renders them.)
 
 API reference: the package installs its top-level folders models/, contact_callbacks/ and
 benchmarks/ under the one namespace vpocket_crb (pyproject.toml, package-dir).  mkdocstrings
 reads the sources without importing them, so it needs that layout on disk: a tree of links,
 ``vpocket_crb/`` with the root package's files and the three folders, is its search path.
 
-Both live in one temporary folder of links, removed when MkDocs shuts down.
+It lives in a temporary folder of links, removed when MkDocs shuts down.
 """
 
 from __future__ import annotations
@@ -19,16 +18,14 @@ import tempfile
 from pathlib import Path
 
 from mkdocs.plugins import event_priority
-from mkdocs.structure.files import File
 
 ROOT = Path(__file__).resolve().parents[1]
-TUTORIAL = ROOT / "scripts" / "tutorial"
 SUBPACKAGES = ("models", "contact_callbacks", "benchmarks")
 _trees: list[Path] = []
 
 
 def _links() -> Path:
-    """The temporary folder: vpocket_crb/ (the installed layout) and notebooks/ (the step scripts)."""
+    """The temporary folder: vpocket_crb/ (the installed layout)."""
     if _trees:
         return _trees[-1]
     top = Path(tempfile.mkdtemp(prefix="vpocket_crb_site_"))
@@ -39,9 +36,6 @@ def _links() -> Path:
             (pkg / entry.name).symlink_to(entry)
     for name in SUBPACKAGES:
         (pkg / name).symlink_to(ROOT / name)
-    (top / "notebooks").mkdir()
-    for script in sorted(TUTORIAL.glob("step*.py")):
-        (top / "notebooks" / script.name).symlink_to(script)
     _trees.append(top)
     return top
 
@@ -52,14 +46,6 @@ def on_config(config):  # noqa: ANN001, ANN201 - MkDocs' hook signature
     if plugin is not None:
         plugin.config.setdefault("handlers", {}).setdefault("python", {})["paths"] = [str(_links())]
     return config
-
-
-@event_priority(100)  # before mkdocs-jupyter's on_files, which turns notebooks/*.py into notebook pages
-def on_files(files, config):  # noqa: ANN001, ANN201
-    top = _links()
-    for script in sorted((top / "notebooks").glob("step*.py")):
-        files.append(File(f"notebooks/{script.name}", str(top), config["site_dir"], config["use_directory_urls"]))
-    return files
 
 
 def on_shutdown():  # noqa: ANN201

@@ -62,3 +62,28 @@ def test_notebook_runs_short(notebooks: list[Path], index: int, tmp_path: Path,
     # the last cell, the exercises' check, ran and printed its numbers
     last = [c for c in nb.cells if c.cell_type == "code"][-1]
     assert any(o.get("output_type") == "stream" and o.get("text", "").strip() for o in last.outputs)
+
+
+def test_committed_notebooks_are_the_scripts_as_run() -> None:
+    """docs/notebooks/ holds each step's notebook as run (the site shows it): its cells are the step
+    script's cells, every code cell ran once in order, without an error, the figure is shown, and no
+    output names a folder of the machine that ran it.  After a change to a step script, rerun
+    ``python scripts/tutorial/make_notebooks.py --execute --out docs/notebooks``."""
+    import jupytext
+
+    scripts = sorted(TUTORIAL.glob("step*.py"))
+    committed = sorted((ROOT / "docs" / "notebooks").glob("step*.ipynb"))
+    assert [p.stem for p in committed] == [p.stem for p in scripts]
+    for script, path in zip(scripts, committed, strict=True):
+        nb = nbformat.read(path, as_version=4)
+        cells = [(c.cell_type, c.source) for c in jupytext.read(script, fmt="py:percent").cells]
+        assert [(c.cell_type, c.source) for c in nb.cells] == cells, f"{path.name} is stale: rerun make_notebooks"
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        assert [c.execution_count for c in code] == list(range(1, len(code) + 1)), path.name
+        outputs = [o for c in code for o in c.outputs]
+        assert not any(o.output_type == "error" for o in outputs), path.name
+        assert any("image/png" in o.get("data", {}) for o in outputs), path.name
+        text = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
+        assert text.strip(), path.name
+        for folder in ("/tmp/", "/work/", "/root/", "/home/"):
+            assert folder not in text, (path.name, folder)

@@ -7,7 +7,13 @@ script converts each into ``<step>.ipynb`` beside it (or into ``--out DIR``), wi
 Open them with Jupyter from ``scripts/tutorial/`` (the steps import ``common`` from there);
 edit the scripts, or edit a notebook and run ``jupytext --sync`` on it.
 
+``--execute`` also runs each notebook (the full run of its step, in ``scripts/tutorial/`` with
+nbclient; the step's figure and numbers go to a temporary folder) and keeps its outputs: the
+documentation site shows these, committed in ``docs/notebooks/`` (``tests/test_notebooks.py``
+checks that their cells are the scripts' cells, all run in order without an error)::
+
     python scripts/tutorial/make_notebooks.py [--out DIR]
+    python scripts/tutorial/make_notebooks.py --execute --out docs/notebooks
 """
 
 from __future__ import annotations
@@ -24,8 +30,15 @@ def step_scripts() -> list[Path]:
     return sorted(HERE.glob("step*.py"))
 
 
-def make_notebooks(out: Path | None = None) -> list[Path]:
-    """Convert every step script into a notebook in ``out`` (default: beside the scripts)."""
+#: The steps' default output folder (``--out``) as an executed notebook shows the files it wrote.
+DEFAULT_OUT_SHOWN = "out/tutorial"
+#: Seconds one notebook's cell may take when executed.
+CELL_TIMEOUT_S = 900
+
+
+def make_notebooks(out: Path | None = None, execute: bool = False) -> list[Path]:
+    """Convert every step script into a notebook in ``out`` (default: beside the scripts); with
+    ``execute``, run it (full run, outputs kept) before writing it."""
     import jupytext
 
     out = HERE if out is None else Path(out)
@@ -33,22 +46,55 @@ def make_notebooks(out: Path | None = None) -> list[Path]:
     written = []
     for script in step_scripts():
         nb = jupytext.read(script, fmt="py:percent")
+        if execute:
+            nb = execute_notebook(nb)
         path = out / f"{script.stem}.ipynb"
         jupytext.write(nb, path, fmt="ipynb")
         written.append(path)
     return written
 
 
+def execute_notebook(nb):  # noqa: ANN001, ANN201 - an nbformat notebook
+    """Run ``nb`` in a kernel started in scripts/tutorial/ (the full run of its step, its files into a
+    temporary folder) and return it with its outputs."""
+    import os
+    import tempfile
+
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.from_dict(nb)
+    with tempfile.TemporaryDirectory(prefix="vpocket_tutorial_") as tmp:
+        saved = {k: os.environ.get(k) for k in ("VPOCKET_TUTORIAL_ARGS", "MPLBACKEND")}
+        os.environ.update({"VPOCKET_TUTORIAL_ARGS": f"--out {tmp}", "MPLBACKEND": "Agg"})
+        try:
+            NotebookClient(nb, timeout=CELL_TIMEOUT_S, kernel_name="python3",
+                           resources={"metadata": {"path": str(HERE)}}).execute()
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
+        for cell in nb.cells:  # the printed paths: the default folder, not this machine's temporary one
+            for out in cell.get("outputs", []):
+                if out.get("output_type") == "stream":
+                    out["text"] = out["text"].replace(tmp, DEFAULT_OUT_SHOWN)
+    nb.metadata.pop("widgets", None)
+    return nb
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=None, help="folder for the notebooks [default: beside the scripts]")
+    ap.add_argument("--execute", action="store_true", help="run each notebook and keep its outputs")
     a = ap.parse_args(argv)
     try:
         import jupytext  # noqa: F401
     except ImportError:
         print("make_notebooks: jupytext is not installed (pip install -e '.[test]')", file=sys.stderr)
         return 2
-    for path in make_notebooks(a.out):
+    for path in make_notebooks(a.out, execute=a.execute):
         print(path)
     return 0
 
