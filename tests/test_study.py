@@ -407,7 +407,7 @@ def test_cli_bad_input_writes_nothing(tmp_path, capsys):
         out = tmp_path / "o"
         assert script.main(argv + ["--out", str(out)]) == 2
         assert not out.exists()
-        assert "run_study.py: error:" in capsys.readouterr().err
+        assert "vpocket-crb study: error:" in capsys.readouterr().err
     assert script.main(["plot", "--out", str(tmp_path / "none")]) == 2
     assert not (tmp_path / "none").exists()
     with pytest.raises(SystemExit) as exc:
