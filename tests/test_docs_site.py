@@ -34,6 +34,8 @@ def test_site_builds_strict(tmp_path: Path) -> None:
         assert "Exercises" in html
         assert re.search(r'<img[^>]+src="data:image/png;base64,', html), script.stem
         assert "jp-OutputArea-output" in html, script.stem
+        # its $...$ stay in the markdown cells, which the bundled MathJax typesets (javascripts/mathjax.js)
+        assert 'src="../../javascripts/vendor/mathjax/tex-svg-full.js"' in html and "jp-RenderedMarkdown" in html
     # offline: every page loads its scripts, style sheets and fonts from the site itself
     pages = sorted(site.rglob("*.html"))
     assert len(pages) > 15
@@ -46,6 +48,8 @@ def test_site_builds_strict(tmp_path: Path) -> None:
     assert mathjax.stat().st_size > 1_000_000 and (mathjax.parent / "LICENSE").is_file()
     model = (site / "model" / "index.html").read_text(encoding="utf-8")
     assert 'src="../javascripts/vendor/mathjax/tex-svg-full.js"' in model and 'class="arithmatex"' in model
+    config = (site / "javascripts" / "mathjax.js").read_text(encoding="utf-8")
+    assert 'processHtmlClass: "arithmatex"' in config and 'processHtmlClass: "jp-RenderedMarkdown"' in config
     # the API reference, from the docstrings: the models, and the entry points a script calls
     api = (site / "api" / "index.html").read_text()
     assert "Build and run the Exudyn model of one bearing at one operating point." in api
