@@ -14,6 +14,7 @@ import pytest
 
 MODULES = (
     "vpocket_crb.contact_callbacks.laws",
+    "vpocket_crb.models.params.checks",
     "vpocket_crb.models.params.defaults",
     "vpocket_crb.models.params.derived",
     "vpocket_crb.models.studies.orthogonal",

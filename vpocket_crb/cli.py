@@ -8,6 +8,8 @@ from __future__ import annotations
 import importlib
 import sys
 
+from vpocket_crb.commands import prog  # noqa: F401 - the subcommands' own name, read through here too
+
 # subcommand -> (module under vpocket_crb.commands, one-line description)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "case": ("case", "run one operating point and write summary, time series and figures"),
@@ -16,6 +18,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "benchmark": ("benchmark", "cost per step of the model, its baselines and the default case"),
     "animate": ("animate", "GIF/MP4 or a still frame of a saved run"),
     "sensitivity": ("sensitivity", "uncertainty bands and sensitivity over the unstated parameters"),
+    "render": ("render", "PNG frames of a short run drawn by Exudyn's own renderer (needs a display)"),
 }
 
 

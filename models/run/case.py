@@ -14,7 +14,7 @@ import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
 from vpocket_crb.models.analysis.results import MIN_WINDOW, detect_stable_window, paper_power_series, summarise
 from vpocket_crb.models.params import defaults
-from vpocket_crb.models.params.checks import result_failure
+from vpocket_crb.models.params.checks import result_failure, with_status
 from vpocket_crb.models.params.defaults import CHECK_EVERY, ENGINES, STARTS
 from vpocket_crb.models.params.defaults import RECORD_PERIOD as DEFAULT_RECORD_PERIOD
 from vpocket_crb.models.params.defaults import STEP as DEFAULT_STEP
@@ -84,7 +84,8 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
     -------
     summary : dict
         JSON-ready results (powers / W, speeds / (rad/s), forces / N, window / s, ...) with the
-        ``provenance`` record.
+        ``provenance`` record; its first keys are ``status`` (``"good"``, ``"warning"`` or ``"failed"``)
+        and ``warnings`` (:func:`vpocket_crb.models.params.checks.with_status`).
     arrays : dict of ndarray
         The recording (``t``, ``q``, ``qd``, ``acc``, ``rec``, ``grec``).
     model : ExudynBearing or OdeBearing
@@ -172,7 +173,7 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
                                  "iterations": balance.iterations, "simulated_s": balance.simulated_s,
                                  "wall_s": balance.wall_s, "accepted": balance.accepted,
                                  "speed_error": balance.speed_error})
-    return summary, arr, model
+    return with_status(summary), arr, model
 
 
 def write_outputs(out: str | Path, summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams,

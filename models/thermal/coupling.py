@@ -30,6 +30,7 @@ from vpocket_crb.models.params.admissibility import (
     check_viscosity,
     lubricant_what,
 )
+from vpocket_crb.models.params.checks import with_status
 from vpocket_crb.models.params.derived import derive
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.thermal.network import (
@@ -268,7 +269,7 @@ def run_thermal_case(params: BearingParams, tp: ThermalParams | None = None, sup
     res.warm_up_t, res.warm_up_T = warm_up(net, duration)
     res.wall_s = time.perf_counter() - t_wall
     summary.update(thermal_summary(res, supply, tp, coupling))
-    return summary, arr, model, res
+    return with_status(summary), arr, model, res
 
 
 def thermal_summary(res: ThermalResult, supply: OilSupply, tp: ThermalParams, coupling: Coupling) -> dict[str, Any]:

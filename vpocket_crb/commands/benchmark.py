@@ -3,9 +3,9 @@
 and the hand-written ODE, the end-to-end default case against the long reference, and the
 full paper study (measured in the non-quick mode, estimated from per-case costs in both).
 
-    python scripts/benchmark.py --out out/benchmark            # per-step rounds, default case, full study
-    python scripts/benchmark.py --out out/benchmark --no-study # the same without the study run
-    python scripts/benchmark.py --out out/benchmark --quick    # fewer, shorter rounds; no study run
+    vpocket-crb benchmark --out out/benchmark            # per-step rounds, default case, full study
+    vpocket-crb benchmark --out out/benchmark --no-study # the same without the study run
+    vpocket-crb benchmark --out out/benchmark --quick    # fewer, shorter rounds; no study run
 
 Per-step costs are measured in alternating rounds in this one process (the machines are
 noisy: ratios from one run, best round of each), on the default bearing (26 rollers,
@@ -23,7 +23,7 @@ of the two; the ratios ``ratio_*`` are formed from it):
      ObjectContactSphereSphere at the raceways and no Python per step;
   4. the hand-written ODE (models/engines/ode_model.py);
   5. model and ODE on the arc pocket (for the study estimate).
-Then the default case end to end, as a user types it (`python scripts/run_case.py`), in
+Then the default case end to end, as a user types it (the README's `scripts/run_case.py`), in
 a subprocess, three times (the fastest reported, all kept): its wall time, its peak resident
 memory and its stable-stage powers against docs/data/reference_default.json (two 5 s runs from
 above and below, scripts/reference_run.py).
@@ -49,10 +49,12 @@ import sys
 import time
 from pathlib import Path
 
+from vpocket_crb.commands import prog
 from vpocket_crb.models.output.safe_io import LOCK_NAME, atomic_write_text
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.run.case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP
 
+PROG = prog("benchmark")
 ROOT = Path(__file__).resolve().parents[2]
 
 REFERENCE = ROOT / "docs" / "data" / "reference_default.json"
@@ -412,7 +414,7 @@ def render_cost_doc(doc: str, before: dict, after: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=Path("out/benchmark"))
     ap.add_argument("--quick", action="store_true", help="fewer and shorter rounds, no study run")
     ap.add_argument("--no-study", action="store_true", help="do not run the full study (it is still estimated)")
@@ -437,12 +439,12 @@ def main(argv: list[str] | None = None) -> int:
             if created and not any(out.iterdir()):
                 out.rmdir()
     except ParameterError as exc:
-        print(f"benchmark.py: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
         if os.environ.get("VPOCKET_CRB_TRACEBACK"):
             raise
-        print(f"benchmark.py: the benchmark failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
+        print(f"{PROG}: the benchmark failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
               "details)", file=sys.stderr)
         return 1
 

@@ -1,7 +1,7 @@
 """Cross-check the Exudyn model against the independent hand-written ODE (models.engines.ode_model).
 
-    python scripts/cross_check.py --out DIR [--speed RPM --load N --pocket v|arc --alpha DEG
-                                  --beta DEG --rollers Z --horizon S --step H --speed-fraction F]
+    vpocket-crb cross-check --out DIR [--speed RPM --load N --pocket v|arc --alpha DEG
+                              --beta DEG --rollers Z --horizon S --step H --speed-fraction F]
 
 Both engines start from the same initial state and integrate the same case with RK4 at the
 same fixed step; DIR/cross_check.json gets the largest relative trajectory differences, the
@@ -20,12 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
+from vpocket_crb.commands import prog
 from vpocket_crb.contact_callbacks.kernel_layout import ACC_NAMES, R_FN_IN, R_FN_OUT, R_FN_WALL, R_FT_WALL, R_U_WALL
 from vpocket_crb.models.engines.ode_model import OdeBearing
 from vpocket_crb.models.output.safe_io import atomic_write_text, strict_json
 from vpocket_crb.models.params.defaults import MODEL_RECORD_PERIOD
 from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError
 
+PROG = prog("cross-check")
 ROOT = Path(__file__).resolve().parents[2]
 
 # Both engines evaluate the same laws with the same RK4 at the same step: what separates them
@@ -138,7 +140,7 @@ def plot(path: Path, ode: dict[str, np.ndarray], exu: dict[str, np.ndarray], z: 
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--speed", type=float, default=None, help="inner ring speed, r/min (default 24000)")
     ap.add_argument("--load", type=float, default=None, help="radial load, N (default 100)")
@@ -154,8 +156,6 @@ def _parser() -> argparse.ArgumentParser:
                     help=f"record period, s (default {MODEL_RECORD_PERIOD:g})")
     return ap
 
-
-PROG = "cross_check"
 
 
 def check_inputs(args: argparse.Namespace) -> tuple[BearingParams, Path]:

@@ -22,12 +22,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from vpocket_crb.commands import prog
 from vpocket_crb.models.output.safe_io import check_output_folder
 from vpocket_crb.models.params.defaults import STUDY_ENGINE
 from vpocket_crb.models.params.parameters import ParameterError
 from vpocket_crb.models.uncertainty import spec as uq
 
-PROG = "vpocket-crb sensitivity"
+PROG = prog("sensitivity")
 
 
 def parse(argv: list[str] | None) -> argparse.Namespace:
