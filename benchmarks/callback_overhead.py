@@ -27,9 +27,11 @@ from __future__ import annotations
 
 import struct
 
+import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 from vpocket_crb.contact_callbacks import bearing_forces as bf
+from vpocket_crb.models.engines.assembly import add_accumulators, add_bodies
 from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 from vpocket_crb.models.params.parameters import BearingParams
 
@@ -42,10 +44,12 @@ class _FloorBearing(ExudynBearing):
     variant = "bodies_only"
 
     def _build(self, sensors: bool) -> None:  # noqa: ARG002 - no sensors in a floor measurement
-        mbs = self._add_bodies()
+        self.SC = exu.SystemContainer()
+        mbs = self.mbs = self.SC.AddSystem()
+        self.nodes, _ = add_bodies(mbs, self.derived, self.z, self.q0, self.v0)
         self._calls = {"n": 0, "step0": 0, "last": 0}
         if self.variant in ("empty_callback", "crossing"):
-            acc, mass = self._add_accumulators(mbs)
+            acc, mass = add_accumulators(mbs, self.n_nodes)
             n_q = 3 * self.n_nodes + bf.N_ACC
             zeros = [0.0] * n_q
             layout = struct.Struct(f"{n_q}d")

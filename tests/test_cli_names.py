@@ -62,7 +62,7 @@ def test_help_as_the_user_calls_it(name, form):
     ("case", ["--speed", "-1", "--out", "x"], "vpocket-crb case: error: --speed must be > 0"),
     ("study", ["speed", "--out", ""], "vpocket-crb study: error: --out is empty"),
     ("animate", ["--run", "no_such_run_folder"], "vpocket-crb animate: error: no such run folder"),
-    ("benchmark", ["--steps", "1"], "vpocket-crb benchmark: error: need --steps >= 100"),
+    ("benchmark", ["--steps", "1"], "vpocket-crb benchmark: error: --steps 1: steps per round must lie in [100, "),
     ("cross-check", ["--out", "x", "--step", "0"], "vpocket-crb cross-check: error: --step must be"),
     ("sensitivity", ["bands"], "vpocket-crb sensitivity: error: give --out"),
     ("render", ["--frames", "0"], "vpocket-crb render: error: --frames must be between 1 and 1000"),

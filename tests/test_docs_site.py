@@ -56,4 +56,4 @@ def test_site_builds_strict(tmp_path: Path) -> None:
     for name in ("add_bearing_graphics", "run_case", "write_outputs", "case_folder", "with_status", "run_study",
                  "speed_sweep", "orthogonal", "run_thermal_case", "steady_state", "bearing_network",
                  "load_spec", "case_spec", "OdeBearing", "balanced_start", "detect_stable_window"):
-        assert re.search(rf'id="vpocket_crb\.models\.\w+\.{name}"', api), name
+        assert re.search(rf'id="vpocket_crb\.models\.(?:\w+\.)+{name}"', api), name

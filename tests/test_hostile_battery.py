@@ -26,7 +26,7 @@ import pytest
 from conftest_safety import ROOT, cli, tree
 from vpocket_crb.models.output.safe_io import MANIFEST, FolderLock, output_lock, read_manifest
 from vpocket_crb.models.params import admissibility as ad
-from vpocket_crb.models.params.checks import check_run_range
+from vpocket_crb.models.params.checks import EXIT_WARNING, check_run_range
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.studies import study as st
 from vpocket_crb.models.thermal import coupling
@@ -38,6 +38,7 @@ from vpocket_crb.commands import animate as animate_cmd
 from vpocket_crb.commands import benchmark as benchmark_cmd
 from vpocket_crb.commands import case as case_cmd
 from vpocket_crb.commands import cross_check as cross_cmd
+from vpocket_crb.commands import render as render_cmd
 from vpocket_crb.commands import sensitivity as sens_cmd
 from vpocket_crb.commands import study as study_cmd
 
@@ -437,7 +438,8 @@ def test_a_bad_case_file_is_rerun_or_refused_saying_which(tmp_path, capsys, corr
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("battery") / "run"
-    assert case_cmd.main([*QUICK, "--engine", "ode", "--out", str(out)]) == 0
+    # a fixed 2 ms run ends before its stable stage: written, reported as not a good result (exit 3)
+    assert case_cmd.main([*QUICK, "--engine", "ode", "--out", str(out)]) == EXIT_WARNING
     return out
 
 
@@ -450,11 +452,13 @@ def _argv(cmd: str, out: Path, run: Path) -> list[str]:
         "animate": ["--run", str(run), "--out", str(out), "--frames", "2", "--dpi", "20"],
         "sensitivity": ["morris", "--quick", "--out", str(out)],
         "study": ["speed", "--quick", "--out", str(out), "--no-plots", "--quiet"],
+        "render": ["--out", str(out), "--frames", "2", "--t-end", "2e-4"],
     }[cmd]
 
 
 MAINS = {"case": case_cmd.main, "cross-check": cross_cmd.main, "benchmark": benchmark_cmd.main,
-         "animate": animate_cmd.main, "sensitivity": sens_cmd.main, "study": study_cmd.main}
+         "animate": animate_cmd.main, "sensitivity": sens_cmd.main, "study": study_cmd.main,
+         "render": render_cmd.main}
 #: Options of each writing command that take an explicit zero (kept as given, so refused with its name).
 ZEROS = {"case": [("--speed", "0"), ("--t-end", "0"), ("--step", "0"), ("--tol", "0")],
          "cross-check": [("--horizon", "0"), ("--speed-fraction", "0"), ("--step", "0"), ("--record-period", "0")],
@@ -462,14 +466,16 @@ ZEROS = {"case": [("--speed", "0"), ("--t-end", "0"), ("--step", "0"), ("--tol",
          "animate": [("--frames", "0"), ("--fps", "0"), ("--exaggerate", "0"), ("--dpi", "0")],
          "sensitivity": [("--trajectories", "0"), ("--samples", "0"), ("--scenario-samples", "0"),
                          ("--t-max", "0")],
-         "study": [("--step", "0"), ("--t-max", "0"), ("--tol", "0"), ("--workers", "0")]}
+         "study": [("--step", "0"), ("--t-max", "0"), ("--tol", "0"), ("--workers", "0")],
+         "render": [("--t-end", "0"), ("--frames", "0"), ("--speed", "0")]}
 #: Hostile values of each command's range options.
 RANGES = {"case": [("--rollers", "2"), ("--load", "500000"), ("--step", "1")],
           "cross-check": [("--rollers", "2"), ("--load", "500000"), ("--speed", "1e-6"), ("--step", "1")],
           "benchmark": [("--step", "1"), ("--steps", "99"), ("--rounds", "1000")],
           "animate": [("--frames", "1000000"), ("--dpi", "100000"), ("--exaggerate", "1e9"), ("--fps", "1e9")],
           "sensitivity": [("--seed", "-1"), ("--t-max", "nan")],
-          "study": [("--step", "1"), ("--t-max", "1e9"), ("--workers", "999")]}
+          "study": [("--step", "1"), ("--t-max", "1e9"), ("--workers", "999")],
+          "render": [("--frames", "1001"), ("--t-end", "1"), ("--speed", "1e-6")]}
 
 
 def test_every_command_is_in_the_table():
@@ -532,8 +538,9 @@ def test_a_foreign_file_or_folder_is_never_overwritten(tmp_path, capsys, tiny_ru
 
 
 @pytest.mark.parametrize("cmd", sorted(MAINS))
-def test_two_runs_into_one_output_cannot_both_succeed(tmp_path, capsys, tiny_run, cmd):
+def test_two_runs_into_one_output_cannot_both_succeed(tmp_path, capsys, monkeypatch, tiny_run, cmd):
     """While another live process holds the output's lock, a second run is refused (exit 2)."""
+    monkeypatch.setenv("DISPLAY", ":0")  # render checks for a display before it takes the lock
     out = _target(cmd, tmp_path)
     lock = output_lock(out) if cmd in ("case", "cross-check", "animate") else FolderLock(out)
     with lock:
@@ -550,7 +557,7 @@ def test_two_case_runs_at_once_in_two_processes(tmp_path):
     procs = [subprocess.Popen(args, stderr=subprocess.PIPE, text=True, cwd=tmp_path) for _ in range(2)]
     results = [(p.wait(timeout=300), p.stderr.read()) for p in procs]
     codes = sorted(c for c, _ in results)
-    assert codes == [0, 2], results
+    assert codes == [2, EXIT_WARNING], results  # the 2 ms run is written but not a good result
     assert any("in use by another run" in e for _, e in results)
     assert (tmp_path / "o" / "summary.json").is_file()
 
@@ -611,7 +618,7 @@ def test_battery_size():
         "2 likely culprit": len(CULPRIT_CASES) + 1,
         "3 one set of rules": len(RULE_CASES) + len(case_cmd.OPTION_KEYS),
         "4 uncertainty specification": len(SPEC_CASES) + 7 + len(SENSITIVITY_CASES),
-        "5 studies": 3 + len(CASE_FILE_CASES),
+        "5 studies": 4 + len(CASE_FILE_CASES),
         "6 writing commands": len(ZERO_CASES) + len(RANGE_CMD_CASES) + 3 * len(MAINS) + len(MAINS) + 1 + 3 + 1 + 1
         + 5,
     }

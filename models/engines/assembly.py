@@ -158,6 +158,60 @@ def _force_function(workspace: tuple[np.ndarray, ...], n_nodes: int, record: Rec
     return recording_callback
 
 
+def add_bodies(mbs: Any, d: Derived, n_rollers: int, q0: np.ndarray, v0: np.ndarray) -> tuple[list[int], list[int]]:
+    """The inner ring, the rollers and the cage as ``NodeRigidBody2D`` + ``ObjectRigidBody2D``, in this order.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system to add to.
+    d : Derived
+        Masses / kg and inertias / (kg m^2) of the bodies.
+    n_rollers : int
+        Number of rollers Z.
+    q0, v0 : numpy.ndarray
+        Initial coordinates / (m, rad) and velocities / (m/s, rad/s), ``[x, y, phi]`` per body, absolute.
+
+    Returns
+    -------
+    tuple of list of int
+        The node numbers and the body (object) numbers.
+    """
+    masses = [(d.inner_ring_mass_kg, d.inner_ring_inertia_kg_m2)]
+    masses += [(d.roller_mass_kg, d.roller_inertia_kg_m2)] * n_rollers
+    masses += [(d.cage_mass_kg, d.cage_inertia_kg_m2)]
+    nodes, bodies = [], []
+    for i, (m, inertia) in enumerate(masses):
+        k = 3 * i
+        node = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
+                                               initialCoordinates=list(q0[k:k + 3]),
+                                               initialVelocities=list(v0[k:k + 3])))
+        bodies.append(mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=m, inertia=inertia)))
+        nodes.append(node)
+    return nodes, bodies
+
+
+def add_accumulators(mbs: Any, n_nodes: int) -> tuple[int, Any]:
+    """The energy-accumulator node and the mass matrix of the force object over ``n_nodes`` planar bodies
+    and the accumulators: zero on the bodies (their mass is in ``ObjectRigidBody2D``), unity on the
+    accumulators, so that their accelerations are powers / W and their velocities energies / J.
+
+    Returns
+    -------
+    tuple
+        The ``NodeGenericODE2`` number and the ``exudyn.MatrixContainer``.
+    """
+    acc_node = mbs.AddNode(eii.NodeGenericODE2(
+        referenceCoordinates=[0.0] * bf.N_ACC, initialCoordinates=[0.0] * bf.N_ACC,
+        initialCoordinates_t=[0.0] * bf.N_ACC, numberOfODE2Coordinates=bf.N_ACC))
+    nb = 3 * n_nodes
+    n_q = nb + bf.N_ACC
+    mass = exu.MatrixContainer()
+    mass.SetWithSparseMatrix(np.array([[nb + k, nb + k, 1.0] for k in range(bf.N_ACC)]),
+                             numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
+    return acc_node, mass
+
+
 def add_bearing(mbs: Any, params: BearingParams, *, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
                 speed_fraction: float = 1.0, penetration_limit: float = defaults.PENETRATION_LIMIT,
                 derived: Derived | None = None, workspace: tuple[np.ndarray, ...] | None = None,
@@ -215,25 +269,8 @@ def add_bearing(mbs: Any, params: BearingParams, *, q0: np.ndarray | None = None
     if q0.shape != (3 * n_nodes,) or v0.shape != (3 * n_nodes,):
         raise ValueError(f"q0 and v0 must hold 3 x {n_nodes} values (inner ring, {z} rollers, cage), "
                          f"got {q0.shape} and {v0.shape}")
-    masses = [(d.inner_ring_mass_kg, d.inner_ring_inertia_kg_m2)]
-    masses += [(d.roller_mass_kg, d.roller_inertia_kg_m2)] * z
-    masses += [(d.cage_mass_kg, d.cage_inertia_kg_m2)]
-    nodes, bodies = [], []
-    for i, (m, inertia) in enumerate(masses):
-        k = 3 * i
-        node = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
-                                               initialCoordinates=list(q0[k:k + 3]),
-                                               initialVelocities=list(v0[k:k + 3])))
-        bodies.append(mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=m, inertia=inertia)))
-        nodes.append(node)
-    acc_node = mbs.AddNode(eii.NodeGenericODE2(
-        referenceCoordinates=[0.0] * bf.N_ACC, initialCoordinates=[0.0] * bf.N_ACC,
-        initialCoordinates_t=[0.0] * bf.N_ACC, numberOfODE2Coordinates=bf.N_ACC))
-    nb = 3 * n_nodes
-    n_q = nb + bf.N_ACC
-    mass = exu.MatrixContainer()
-    mass.SetWithSparseMatrix(np.array([[nb + k, nb + k, 1.0] for k in range(bf.N_ACC)]),
-                             numberOfRows=n_q, numberOfColumns=n_q, useDenseMatrix=False)
+    nodes, bodies = add_bodies(mbs, d, z, q0, v0)
+    acc_node, mass = add_accumulators(mbs, n_nodes)
     callback = _force_function(workspace, n_nodes, record)
     force_object = mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=nodes + [acc_node], massMatrix=mass,
                                                        forceUserFunction=callback))
