@@ -620,7 +620,7 @@ def test_battery_size():
         "4 uncertainty specification": len(SPEC_CASES) + 7 + len(SENSITIVITY_CASES),
         "5 studies": 4 + len(CASE_FILE_CASES),
         "6 writing commands": len(ZERO_CASES) + len(RANGE_CMD_CASES) + 3 * len(MAINS) + len(MAINS) + 1 + 3 + 1 + 1
-        + 5,
+        + 5 + 1,
     }
     text = (ROOT / "docs" / "input_checks.md").read_text(encoding="utf-8")
     for name, n in counts.items():
@@ -642,3 +642,26 @@ def test_an_admissible_explicit_zero_stays_zero(tmp_path):
     a = case_cmd.parse(["--load", "0", "--rollers", "6", "--out", str(tmp_path / "o")])
     params, _ = case_cmd.check_inputs(a)
     assert params.operating.radial_load == 0.0
+
+
+def test_sensitivity_figures_never_overwrite_a_users_file(tmp_path, capsys):
+    """--fig-dir holding a user's file of a figure's name: refused before drawing, untouched; a new folder
+    gets the figures and a manifest listing them (and nothing else), so a later run may replace them."""
+    from vpocket_crb.models.uncertainty import plots as uq_plots
+
+    data = ROOT / "docs" / "data"
+    user = tmp_path / "user_figs"
+    user.mkdir()
+    (user / "regime_map.png").write_bytes(b"a user's picture")
+    (user / "notes.txt").write_text("mine\n")
+    before = tree(user)
+    assert sens_cmd.main(["plot", "--data-dir", str(data), "--fig-dir", str(user)]) == 2
+    assert "regime_map.png exists and this program did not write it" in capsys.readouterr().err
+    assert tree(user) == before
+    new = tmp_path / "new_figs"
+    assert sens_cmd.main(["plot", "--data-dir", str(data), "--fig-dir", str(new)]) == 0
+    listed = read_manifest(new)["files"]
+    assert listed == sorted(n for n in uq_plots.figure_names(data) if (new / n).exists()) and listed
+    (new / "notes.txt").write_text("a file of the user's beside the figures\n")
+    sens_cmd._check_figures(uq_plots, data, new)  # its own figures may be replaced
+    assert "notes.txt" not in read_manifest(new)["files"]

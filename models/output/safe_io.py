@@ -485,6 +485,33 @@ def check_own_files(folder: str | Path, names: list[str], option: str = "--out")
                                   "manifest lists it); it is never overwritten: move it or give another folder")
 
 
+def record_own_files(folder: str | Path, files: list[str | Path], kind: str) -> None:
+    """List ``files`` (written into ``folder`` by this program) in the manifest that covers ``folder``; where
+    none does, start one in ``folder`` that lists only these files (never the folder's other files), so
+    that a later run may replace them and nothing else.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder the files were written into.
+    files : list of str or Path
+        The files, inside ``folder``.
+    kind : str
+        The kind of output a new manifest names (e.g. ``"figures"``).
+    """
+    folder = Path(folder)
+    for parent in (folder, *folder.resolve().parents):
+        if read_manifest(parent) is not None:
+            add_to_manifest(parent, list(files))
+            return
+    from vpocket_crb import __version__
+
+    names = sorted(str(Path(f).resolve().relative_to(folder.resolve())) for f in files)
+    doc = {"program": PROGRAM, "version": __version__, "kind": kind,
+           "written_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), "files": names}
+    atomic_write_text(folder / MANIFEST, strict_json(doc) + "\n")
+
+
 def list_in_manifest(files: list[str | Path]) -> None:
     """Add each of ``files`` to the manifest of the nearest enclosing folder that has one (if any)."""
     for f in files:

@@ -140,6 +140,13 @@ def plot_optimum(csv_paths: dict[str, Path], out_png: Path) -> Path | None:
     return out_png
 
 
+def figure_names(data_dir: Path) -> list[str]:
+    """The file names :func:`plot_all` may write into its figure folder for the CSVs of ``data_dir``."""
+    data_dir = Path(data_dir)
+    return [*(f"{p.stem}.png" for p in sorted(data_dir.glob("sensitivity_*.csv"))), "regime_map.png",
+            "optimum_robustness.png"]
+
+
 def plot_all(data_dir: Path, fig_dir: Path) -> list[Path]:
     """Every figure whose CSV exists in ``data_dir``."""
     data_dir, fig_dir = Path(data_dir), Path(fig_dir)

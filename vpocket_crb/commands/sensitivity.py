@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from vpocket_crb.commands import prog
 from vpocket_crb.models.output.safe_io import check_output_folder
@@ -74,6 +75,30 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def _check_figures(up: Any, data_dir: str | Path, fig_dir: str | Path) -> None:
+    """Refuse (OutputPathError) a figure file in ``fig_dir`` that this program would draw but that no
+    manifest of this program lists: a user's file is never overwritten."""
+    from vpocket_crb.models.output.safe_io import check_own_files
+
+    fig_dir = Path(fig_dir)
+    if fig_dir.is_dir():
+        check_own_files(fig_dir, [n for n in up.figure_names(Path(data_dir)) if (fig_dir / n).exists()],
+                        option="--fig-dir")
+
+
+def _draw(up: Any, data_dir: str | Path, fig_dir: str | Path) -> list[Path]:
+    """Draw the figures into ``fig_dir`` (:func:`_check_figures` first); the figures drawn are listed in
+    the folder's manifest."""
+    from vpocket_crb.models.output.safe_io import record_own_files
+
+    _check_figures(up, data_dir, fig_dir)
+    fig_dir = Path(fig_dir)
+    paths = up.plot_all(data_dir, fig_dir)
+    if paths:
+        record_own_files(fig_dir, paths, kind="figures")
+    return paths
+
+
 def _main(a: argparse.Namespace) -> int:
     from vpocket_crb.models.uncertainty import plots as up
     from vpocket_crb.models.uncertainty import study as us
@@ -94,7 +119,7 @@ def _main(a: argparse.Namespace) -> int:
         us.check_plot_data(Path(data_dir))
         if Path(fig_dir).exists() and not Path(fig_dir).is_dir():
             raise ParameterError(f"--fig-dir {fig_dir} is a file, not a folder")
-        for p in up.plot_all(data_dir, fig_dir):
+        for p in _draw(up, data_dir, fig_dir):
             print(p)
         return 0
     try:
@@ -122,6 +147,7 @@ def _main(a: argparse.Namespace) -> int:
         if a.t_max is not None:
             run_options["t_max"] = a.t_max
         check_output_folder(a.out, option="--out", kind="study", replace=False)
+        _check_figures(up, data_dir, fig_dir)  # before any case runs
         study = us.UncertaintyStudy(a.out, data_dir, spec, sizes, run_options, points, a.seed)
         analyses = list(us.ANALYSES) if a.analysis == "all" else [a.analysis]
         n = len({s.case_id for an in analyses for s in study.plan(an)[0]})
@@ -138,7 +164,7 @@ def _main(a: argparse.Namespace) -> int:
                                            "scenario_samples": sizes.scenario_samples})
     for p in paths:
         print(p)
-    for p in up.plot_all(data_dir, fig_dir):
+    for p in _draw(up, data_dir, fig_dir):
         print(p)
     failed = [r for r in rows if r.get("error")]
     transient = [r for r in rows if not r.get("error") and not r.get("converged")]
