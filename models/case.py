@@ -40,7 +40,7 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
              speed_fraction: float = defaults.SPEED_FRACTION, tol: float = defaults.TOL, progress: bool = False,
              start: str = defaults.START,
              min_window: float = MIN_WINDOW, sensors: bool = True, sensor_dir: str | Path | None = None,
-             state: tuple[np.ndarray, np.ndarray] | None = None
+             state: tuple[np.ndarray, np.ndarray] | None = None, min_start: float = 0.0
              ) -> tuple[dict[str, Any], dict[str, np.ndarray], Any]:
     """Run one operating point until ``t_end``, or (``t_end`` None) until the stable-stage mean has
     converged or ``t_max``.  Defaults: :mod:`vpocket_crb.models.defaults`.
@@ -78,6 +78,9 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
     state : tuple of ndarray, optional
         (q0, v0), absolute coordinates and velocities such as the last recorded sample of an earlier
         run: replaces the start (a restart).
+    min_start : float
+        Earliest start / s of the stable stage (the engine comparison's decorrelation time,
+        :data:`vpocket_crb.models.engine_agreement.DECORRELATION_TIME`); 0: where MSER-5 puts it.
 
     Returns
     -------
@@ -120,7 +123,8 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
         t = np.asarray(r.t)
         acc = np.asarray(r.acc)
         theta = np.asarray([q[-1] for q in r.q])
-        return detect_stable_window(t, acc, theta, tol=tol, min_window=min_window).converged
+        return detect_stable_window(t, acc, theta, tol=tol, min_window=min_window,
+                                    min_start=min_start).converged
 
     def stop(m: Any) -> bool:  # between chunks: a deferred Ctrl-C is raised here, outside the solver
         interrupt.check()
@@ -134,12 +138,14 @@ def run_case(params: BearingParams, engine: str = defaults.ENGINE, step: float =
         err.model = model  # type: ignore[attr-defined]
         raise
     arr = model.recording.arrays()
-    window = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1], tol=tol, min_window=min_window)
+    window = detect_stable_window(arr["t"], arr["acc"], arr["q"][:, -1], tol=tol, min_window=min_window,
+                                  min_start=min_start)
     summary = summarise(arr, params, model.derived, window, model.steps_done, step, wall)
     summary["engine"] = engine
     summary["provenance"] = provenance(
         {"engine": engine, "step": step, "t_end": t_end, "t_max": t_max, "record_period": record_period,
-         "speed_fraction": speed_fraction, "tol": tol, "start": start, "min_window": min_window}, params)
+         "speed_fraction": speed_fraction, "tol": tol, "start": start, "min_window": min_window,
+         "min_start": min_start}, params)
     summary["power_loss_from_sensors_W"] = summary["power_loss_from_sensors_sampling_se_W"] = None
     if bearing_sensors is not None:
         from .sensors import power_loss_from_sensors, sampling_standard_error

@@ -68,7 +68,7 @@ def check_run_range(params: BearingParams) -> None:
 
 def check_run_options(opts: Mapping[str, Any], names: Mapping[str, str] | None = None) -> None:
     """Check the keyword arguments of ``models.case.run_case`` (``step``, ``t_end``, ``t_max``,
-    ``record_period``, ``speed_fraction``, ``tol``, ``start``, ``allow_coarse_step``).  ``names``
+    ``record_period``, ``speed_fraction``, ``tol``, ``start``, ``min_start``, ``allow_coarse_step``).  ``names``
     maps a key to the name the user typed (e.g. ``{"t_end": "--t-end"}``) for the messages."""
     from .case import DEFAULT_RECORD_PERIOD, DEFAULT_STEP, STARTS
 
@@ -109,6 +109,9 @@ def check_run_options(opts: Mapping[str, Any], names: Mapping[str, str] | None =
     tol = opts.get("tol", TOL)
     if isinstance(tol, bool) or not isinstance(tol, int | float) or not 0.0 < tol <= MAX_TOL:
         raise ParameterError(f"{nm('tol')} must lie in (0, {MAX_TOL:g}], got {tol!r}")
+    ms = opts.get("min_start", 0.0)
+    if isinstance(ms, bool) or not isinstance(ms, int | float) or not (math.isfinite(ms) and 0.0 <= ms < span):
+        raise ParameterError(f"{nm('min_start')} must be a finite time in [0, {span_name}) / s, got {ms!r}")
     start = opts.get("start", START)
     if start not in STARTS:
         raise ParameterError(f"{nm('start')} must be one of {STARTS}, got {start!r}")

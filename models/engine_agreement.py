@@ -4,20 +4,24 @@ engines over the whole study").
 
 Both engines integrate the same equations with the same compiled contact laws (each with its own
 kinematics and assembly) and the same RK4 step from the same balanced start; their trajectories
-part after some 50 ms only because the state is chaotic and the two codes round differently
-(Exudyn solves the mass matrix, the twin divides by the masses).  So their stable-stage means
-must agree within the sampling error of the means, and that is what is compared: for a quantity x
-of a case,
+part only because the state is chaotic and the two codes round differently (Exudyn solves the mass
+matrix, the twin divides by the masses).  So their stable-stage means must agree within the
+sampling error of the means, and that is what is compared: for a quantity x of a case,
 
     z = (x_ode - x_exudyn) / sqrt(se_ode^2 + se_exudyn^2),
 
-with se the standard error of each mean (models.stable_stage).  Where both windows are
-independent samples of the same steady state, z is about standard normal, so |z| <= 3 holds in
-all but about 1 in 370 comparisons.  The two runs share their start, and over their first tens
-of milliseconds even their trajectories, so their errors are positively correlated and z is
-smaller than that: the test is conservative in the direction of calling a difference real.
-Two means also agree when they differ by less than :data:`REL_FLOOR` (the runs' convergence
-tolerance), for the reason given there.
+with se the drift-covering standard error of each mean (models.stable_stage.window_mean).
+
+Windows that overlap the stretch where the two trajectories are still one would share their errors
+and make z small whatever the engines do.  The comparison is therefore made on runs whose stable
+stage starts no earlier than :data:`DECORRELATION_TIME` (``run_case(min_start=...)``, ``run_study.py
+--min-start``), the time by which the trajectories' difference has grown to their own scatter in
+every case measured (``scripts/engine_decorrelation.py``).  After it both windows are independent
+samples of the same steady state, z is about standard normal (|z| <= 3 in all but 1 in 370
+comparisons) and its median |z| is that of independent errors: 0.674 with exact standard errors,
+less with the drift-covering ones, which are conservative for a stationary series
+(docs/cross_check.md gives the figure and the measured one).  Two means also agree when they differ
+by less than :data:`REL_FLOOR` (the runs' convergence tolerance).
 """
 
 from __future__ import annotations
@@ -45,11 +49,14 @@ QUANTITIES: tuple[tuple[str, str, str], ...] = (
 #: |z| beyond which a difference counts as real (the two-sided 0.27 % tail of a standard normal).
 Z_LIMIT = 3.0
 #: Relative difference / - below which two means agree whatever their z: the convergence tolerance
-#: of the runs (models.defaults.TOL), the precision the stopping rule asks of the means.  The
-#: standard errors of the cage speed and of the smooth components that follow it (churning goes
-#: with its cube) see only the fluctuations inside a 100 ms window, not the cage's slower wander,
-#: so their z overstates a difference of a few 0.1 % (docs/results.md gives the figures).
+#: of the runs (models.defaults.TOL), the precision the stopping rule asks of the means.
 REL_FLOOR = TOL
+#: s; earliest start of the compared stable stages: the trajectories of the two engines from one start
+#: have parted by then (their r.m.s. difference over 5 ms has reached their scatter; the largest parting
+#: time measured, docs/data/engine_decorrelation.json, with a margin).
+DECORRELATION_TIME = 0.1
+#: Median of |z| for a standard normal z: two independent means with exact standard errors.
+INDEPENDENT_MEDIAN_ABS_Z = 0.6745
 
 
 def z_score(a: float, se_a: float, b: float, se_b: float) -> float:
@@ -98,7 +105,9 @@ def compare_rows(ode_rows: Iterable[Mapping[str, Any]], exudyn_rows: Iterable[Ma
     Returns
     -------
     list of dict
-        ``study``, ``case_id``, ``converged_ode``, ``converged_exudyn``, then per quantity x:
+        ``study``, ``case_id``, ``converged_ode``, ``converged_exudyn``, the window starts
+        ``window_t0_ode_s`` and ``window_t0_exudyn_s``, ``decorrelated`` (both at or after
+        :data:`DECORRELATION_TIME`), then per quantity x:
         ``x_ode``, ``x_exudyn``, ``x_diff_rel`` (relative to the Exudyn mean / -) and ``x_z``
         (:func:`z_score`).  Cases in only one run are left out; a case whose engine columns do not
         say ``ode`` and ``exudyn`` raises ValueError.
@@ -112,7 +121,11 @@ def compare_rows(ode_rows: Iterable[Mapping[str, Any]], exudyn_rows: Iterable[Ma
         if r.get("engine") != "ode" or s.get("engine") != "exudyn":
             raise ValueError(f"{_key(r)}: engines {r.get('engine')!r} / {s.get('engine')!r}, expected 'ode' / 'exudyn'")
         row: dict[str, Any] = {"study": r["study"], "case_id": r["case_id"], "converged_ode": r["converged"],
-                               "converged_exudyn": s["converged"]}
+                               "converged_exudyn": s["converged"],
+                               "window_t0_ode_s": r.get("window_t0_s", math.nan),
+                               "window_t0_exudyn_s": s.get("window_t0_s", math.nan)}
+        row["decorrelated"] = bool(min(row["window_t0_ode_s"], row["window_t0_exudyn_s"])
+                                   >= DECORRELATION_TIME * (1.0 - 1e-9))
         for name, mean, se in quantities:
             a, b = r[mean], s[mean]
             row[f"{name}_ode"] = a
@@ -124,22 +137,24 @@ def compare_rows(ode_rows: Iterable[Mapping[str, Any]], exudyn_rows: Iterable[Ma
 
 
 def agreement_summary(rows: Sequence[Mapping[str, Any]], quantities: Sequence[tuple[str, str, str]] = QUANTITIES,
-                      z_limit: float = Z_LIMIT) -> dict[str, Any]:
+                      z_limit: float = Z_LIMIT, converged_only: bool = False) -> dict[str, Any]:
     """Per quantity: cases compared, largest and median |z|, fraction within 2 and within ``z_limit``,
-    largest and median |relative difference| and the fraction that :func:`agrees`; over the cases both
-    engines call converged.
+    largest and median |relative difference| and the fraction that :func:`agrees`; over every row
+    given (``converged_only``: over the cases both engines call converged).
 
     Examples
     --------
     >>> rows = [{"converged_ode": True, "converged_exudyn": True, "total_power_z": 0.5,
     ...          "total_power_diff_rel": 0.001},
-    ...         {"converged_ode": True, "converged_exudyn": True, "total_power_z": -2.5,
+    ...         {"converged_ode": True, "converged_exudyn": False, "total_power_z": -2.5,
     ...          "total_power_diff_rel": -0.004}]
     >>> s = agreement_summary(rows, [("total_power", "total_power_W", "total_power_se_W")])["total_power"]
     >>> s["cases"], s["max_abs_z"], s["within_2"], s["within_limit"], s["max_abs_diff_rel"], s["agree"]
     (2, 2.5, 0.5, 1.0, 0.004, 1.0)
+    >>> agreement_summary(rows, [("total_power", "", "")], converged_only=True)["total_power"]["cases"]
+    1
     """
-    both = [r for r in rows if r["converged_ode"] and r["converged_exudyn"]]
+    both = [r for r in rows if r["converged_ode"] and r["converged_exudyn"]] if converged_only else list(rows)
     out: dict[str, Any] = {}
     for name, _, _ in quantities:
         zs = [abs(r[f"{name}_z"]) for r in both if math.isfinite(r[f"{name}_z"])]

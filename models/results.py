@@ -60,11 +60,12 @@ def window_power_means(t: np.ndarray, acc: np.ndarray, i0: int, i1: int
 
 
 def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
-                         min_window: float = MIN_WINDOW) -> StableWindow:
-    """The stable stage: from the MSER-5 end of the transient to the end of the run, converged
-    when the autocorrelation-aware standard errors of the mean total dissipated power and
-    the mean cage speed are below ``tol`` of the means (models.stable_stage.analyse)."""
-    s = analyse(t, acc, theta_c, tol=tol, min_window=min_window)
+                         min_window: float = MIN_WINDOW, min_start: float = 0.0) -> StableWindow:
+    """The stable stage: from the MSER-5 end of the transient (not before ``min_start`` / s) to the
+    end of the run, converged when neither the total dissipated power nor the cage speed drifts
+    across it and their drift-covering standard errors are below ``tol`` of the means
+    (models.stable_stage.analyse)."""
+    s = analyse(t, acc, theta_c, tol=tol, min_window=min_window, min_start=min_start)
     return StableWindow(s.t0, s.t1, s.i0, s.i1, s.converged,
                         CRITERION.format(min_window=f"{min_window * 1e3:g}", tol=tol), s)
 

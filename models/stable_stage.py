@@ -34,6 +34,16 @@ N_BATCHES = 20  # batches of the batch-means estimate (10-30 recommended: Schmei
 #: standard error to count: Geyer's estimator is biased low when the window holds only a few
 #: correlation times.
 MIN_EFFECTIVE = 20.0
+#: |z| of the window's linear trend beyond which the window is not stationary (two-sided 4.6 % tail of
+#: a standard normal; docs/model.md §10.1 gives the rule and its measured false-alarm rate).
+Z_TREND = 2.5
+#: s; a stable stage accepted at t1 - CONTINUATION must still be accepted, over the longer record, at t1:
+#: a change of state after a window that looked stationary (docs/model.md §10.1) must not be missed.
+CONTINUATION = 0.1
+#: Var(slope) * L^2 / SE^2 of a least-squares line through a stationary series over a window of length L:
+#: the weights (t_i - tbar) / sum (t_i - tbar)^2 of n evenly spaced points give 12 / (n L^2) per unit of
+#: asymptotic variance, i.e. 12 SE^2 / L^2 (docs/model.md §10.1).
+SLOPE_VARIANCE_FACTOR = 12.0
 DISSIPATION = slice(1, 6)  # accumulator columns of the dissipation per component (as in models.results)
 
 
@@ -132,6 +142,56 @@ def guarded_se(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> tuple[flo
     return m, se, tau, False
 
 
+@dataclass(frozen=True)
+class WindowMean:
+    """Mean of the observations of a window and its errors (result of :func:`window_mean`)."""
+
+    mean: float
+    se: float  # drift-covering standard error (unit of the observations)
+    se_stationary: float  # the larger of :func:`guarded_se` of the observations and of their residuals
+    tau: float  # integrated autocorrelation time in observations
+    bound_used: bool  # the s.d. bound replaced Geyer's estimate
+    drift: float  # fitted change across the window, slope * L (unit of the observations)
+    z_trend: float  # slope over its standard error
+
+
+def window_mean(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> WindowMean:
+    """Mean, drift-covering standard error and trend test of the observations y (evenly spaced).
+
+    A least-squares line through y gives the drift across the window, D = b L (b the slope, L the
+    window length), and its standard error sqrt(``SLOPE_VARIANCE_FACTOR``) s, with s the standard
+    error of the mean of a stationary series (:func:`guarded_se` of y and of the line's residuals,
+    whichever is larger); ``z_trend`` = D / (sqrt(12) s).  The mean of a window whose level moves
+    linearly lies D / 2 from its level at the window's end; the square of that offset is estimated
+    without bias by (D / 2)^2 - 3 s^2 (the fitted drift's own scatter removed, positive part) and
+    added to the variance: ``se = sqrt(s^2 + max(0, D^2 / 4 - 3 s^2))``.  On a stationary series
+    this leaves s unchanged unless |z_trend| > 1 (68 % of windows); a drift beyond its scatter is
+    covered by the error."""
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    m, s, tau, bound = guarded_se(y, min_effective)
+    if n < 4 or not math.isfinite(s):
+        return WindowMean(m, s, s, tau, bound, math.nan, math.nan)
+    x = np.arange(n, dtype=float) - 0.5 * (n - 1)
+    b = float(np.dot(x, y - m) / np.dot(x, x))  # slope per observation
+    s_res = guarded_se(y - m - b * x, min_effective)[1]  # the error of a stationary series about the line
+    drift = b * n
+    scatter = math.sqrt(SLOPE_VARIANCE_FACTOR) * s_res
+    z = drift / scatter if scatter > 0.0 else (0.0 if drift == 0.0 else math.copysign(math.inf, drift))
+    offset2 = max(0.0, 0.25 * drift * drift - 0.25 * scatter * scatter)
+    s = max(s, s_res)
+    return WindowMean(m, math.sqrt(s * s + offset2), s, tau, bound, drift, z)
+
+
+def drifts(w: WindowMean, tol: float) -> bool:
+    """Whether the window is not stationary: its linear trend exceeds ``Z_TREND`` standard errors
+    and the fitted change across the window exceeds ``tol`` of the mean (a significant drift within
+    the tolerance is accepted; its offset is in ``w.se``).  An undefined trend counts as a drift."""
+    if not (math.isfinite(w.z_trend) and math.isfinite(w.drift)):
+        return True
+    return abs(w.z_trend) > Z_TREND and abs(w.drift) > tol * abs(w.mean)
+
+
 def interval_rates(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Exact mean rate of x over each recording interval, diff(x) / diff(t), per column."""
     dt = np.diff(np.asarray(t, dtype=float))
@@ -158,6 +218,9 @@ class StableStats:
     tau_total_s: float  # integrated autocorrelation times
     tau_cage_s: float
     tol: float
+    z_trend: tuple[float, float] = (math.nan, math.nan)  # (total, cage): window_mean().z_trend
+    drift: tuple[float, float] = (math.nan, math.nan)  # (total / W, cage / (rad/s)): fitted change across the window
+    min_start: float = 0.0  # s; the window starts no earlier
 
     @property
     def relative_se(self) -> dict[str, float]:
@@ -170,7 +233,10 @@ class StableStats:
                 "relative_se": self.relative_se,
                 "autocorrelation_time_s": {"dissipated_total": self.tau_total_s, "cage_speed": self.tau_cage_s},
                 "effective_samples": {"dissipated_total": _neff(self), "cage_speed": _neff(self, cage=True)},
-                "se_is_sd_bound": {"dissipated_total": self.bound_used[0], "cage_speed": self.bound_used[1]}}
+                "se_is_sd_bound": {"dissipated_total": self.bound_used[0], "cage_speed": self.bound_used[1]},
+                "trend_z": {"dissipated_total": self.z_trend[0], "cage_speed": self.z_trend[1]},
+                "drift_across_window": {"dissipated_total_W": self.drift[0], "cage_speed_rad_s": self.drift[1]},
+                "min_start_s": self.min_start}
 
 
 def _rel(se: float, mean: float) -> float:
@@ -183,56 +249,74 @@ def _neff(s: StableStats, cage: bool = False) -> float:
 
 
 CRITERION = ("MSER-5 truncation of the total dissipated power and the cage speed (White 1997); "
-             "stable stage = the rest of the run, at least {min_window} ms, accepted when the standard "
-             "errors of both means are at most {tol:.2%} of the means (the larger of Geyer's 1992 "
+             "stable stage = the rest of the run, at least {min_window} ms, accepted when neither signal "
+             f"has a linear trend beyond {Z_TREND:g} of its standard errors that changes it by more than the "
+             "tolerance across the window, the drift-covering standard "
+             "errors of both means are at most {tol:.2%} of the means, and the record "
+             f"{CONTINUATION * 1e3:g} ms shorter was accepted too (the larger of Geyer's 1992 "
              f"initial monotone sequence and {N_BATCHES} batch means; the sample s.d. where the window "
-             f"spans fewer than {MIN_EFFECTIVE:g} autocorrelation times)")
+             f"spans fewer than {MIN_EFFECTIVE:g} autocorrelation times; plus the fitted drift beyond its "
+             "scatter)")
 
 
 def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.01,
-            min_window: float = MIN_WINDOW, min_effective: float = MIN_EFFECTIVE) -> StableStats:
+            min_window: float = MIN_WINDOW, min_effective: float = MIN_EFFECTIVE,
+            min_start: float = 0.0, continuation: float = CONTINUATION) -> StableStats:
     """Stable stage of a run from its sample times t (s), energy accumulators acc (J, columns as
     contact_callbacks.bearing_forces.ACC_NAMES) and cage angle theta_c (rad).
 
     The window starts at the later of the MSER-5 truncation points of the total dissipated
-    power and the cage speed and ends at the last sample.  Converged when both MSER minimisers
-    lie in the first half of the run, the window is at least ``min_window`` (s) long and both
-    standard errors (:func:`guarded_se` with ``min_effective``) are at most ``tol`` times their
-    means; otherwise ``reason`` says which condition failed."""
+    power and the cage speed, and not before ``min_start`` (s), and ends at the last sample.
+    Converged when both MSER minimisers lie in the first half of the run, the window is at least
+    ``min_window`` (s) long, neither signal drifts (:func:`drifts`) and both drift-covering standard errors (:func:`window_mean` with
+    ``min_effective``) are at most ``tol`` times their means, and the same held for the record
+    that ended ``continuation`` (s) earlier; otherwise ``reason`` says which condition failed."""
     t = np.asarray(t, dtype=float)
     n = len(t)
     if n < 2 * MSER_BATCH + 1:
         return StableStats(float(t[0]) if n else 0.0, float(t[-1]) if n else 0.0, 0, max(n - 1, 0), False,
                            "too few samples", False, math.nan, math.nan, math.nan, math.nan, (False, False),
-                           math.nan, math.nan, tol)
+                           math.nan, math.nan, tol, min_start=min_start)
     acc = np.asarray(acc, dtype=float)
+    theta_c = np.asarray(theta_c, dtype=float)
     power = interval_rates(t, acc[:, DISSIPATION].sum(axis=1))
     cage = interval_rates(t, np.asarray(theta_c, dtype=float))
     d_p, seen_p = mser_truncation(power)
     d_c, seen_c = mser_truncation(cage)
-    i0 = max(d_p, d_c)
+    i0 = min(max(d_p, d_c, int(np.searchsorted(t, min_start - 1e-12))), n - 2)
     i1 = n - 1
-    mp, sp, taup, bp = guarded_se(power[i0:], min_effective)
-    mc, sc, tauc, bc = guarded_se(cage[i0:], min_effective)
+    wp = window_mean(power[i0:], min_effective)
+    wc = window_mean(cage[i0:], min_effective)
+    mp, sp, mc, sc = wp.mean, wp.se, wc.mean, wc.se
     dt = float(np.mean(np.diff(t)))
     t0, t1 = float(t[i0]), float(t[i1])
-    stats = dict(total_W=mp, total_se_W=sp, cage_rad_s=mc, cage_se_rad_s=sc, bound_used=(bp, bc),
-                 tau_total_s=float(taup * dt), tau_cage_s=float(tauc * dt), tol=tol)
+    stats = dict(total_W=mp, total_se_W=sp, cage_rad_s=mc, cage_se_rad_s=sc, bound_used=(wp.bound_used, wc.bound_used),
+                 tau_total_s=float(wp.tau * dt), tau_cage_s=float(wc.tau * dt), tol=tol,
+                 z_trend=(wp.z_trend, wc.z_trend), drift=(wp.drift, wc.drift), min_start=min_start)
     reasons = []
     if not (seen_p and seen_c):
         reasons.append("the MSER truncation point lies in the second half of the run (transient not over)")
     if t1 - t0 < min_window:
         reasons.append(f"stable stage {1e3 * (t1 - t0):.1f} ms < {1e3 * min_window:g} ms")
+    for name, w in (("total dissipated power", wp), ("cage speed", wc)):
+        if drifts(w, tol):
+            reasons.append(f"the {name} drifts by {w.drift:.4g} ({_rel(abs(w.drift), w.mean):.2%}) across the "
+                           f"window, {w.z_trend:+.1f} standard errors of the drift (limit {Z_TREND:g}): not stationary")
     for name, m, s in (("total dissipated power", mp, sp), ("cage speed", mc, sc)):
         if not (math.isfinite(s) and _rel(s, m) <= tol):
             reasons.append(f"SE of the {name} {_rel(s, m):.2%} of the mean > {tol:.2%}")
+    if not reasons and continuation > 0.0:
+        k = int(np.searchsorted(t, t1 - continuation + 1e-9 * (t1 - t0), side="right"))
+        if not analyse(t[:k], acc[:k], theta_c[:k], tol, min_window, min_effective, min_start, 0.0).converged:
+            reasons.append(f"the record {1e3 * continuation:g} ms shorter had no converged stable stage "
+                           "(continuation not yet confirmed)")
     return StableStats(t0, t1, i0, i1, not reasons, "; ".join(reasons), bool(seen_p and seen_c), **stats)
 
 
 def window_standard_errors(t: np.ndarray, x: np.ndarray, i0: int, i1: int) -> np.ndarray:
-    """Standard error (:func:`guarded_se`) of the window mean rate of every column of x
-    (accumulated energies, J, or an angle, rad) over samples i0..i1, in the unit of x per second."""
+    """Drift-covering standard error (:func:`window_mean`) of the window mean rate of every column of
+    x (accumulated energies, J, or an angle, rad) over samples i0..i1, in the unit of x per second."""
     rates = interval_rates(np.asarray(t)[i0:i1 + 1], np.asarray(x)[i0:i1 + 1])
     if rates.ndim == 1:
-        return np.array(guarded_se(rates)[1])
-    return np.array([guarded_se(rates[:, k])[1] for k in range(rates.shape[1])])
+        return np.array(window_mean(rates).se)
+    return np.array([window_mean(rates[:, k]).se for k in range(rates.shape[1])])

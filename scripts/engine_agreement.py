@@ -1,24 +1,28 @@
 #!/usr/bin/env python3
-"""Compare the stable-stage means of a study run on the ODE twin with the same study on the Exudyn model.
+"""Compare the stable-stage means of study runs on the ODE twin with the same studies on the Exudyn model.
 
-    python scripts/run_study.py all --out out/study                       # the ODE twin (the default)
-    python scripts/run_study.py all --out out/study_exudyn --engine exudyn
-    python scripts/engine_agreement.py --ode out/study --exudyn out/study_exudyn --out docs/data
+    python scripts/run_study.py v_vs_arc --out out/agree_ode --workers 2 --min-start 0.1
+    python scripts/run_study.py v_vs_arc --out out/agree_exudyn --workers 2 --min-start 0.1 --engine exudyn
+    python scripts/engine_agreement.py --ode out/agree_ode --exudyn out/agree_exudyn --out docs/data \
+        --studies v_vs_arc
 
-Reads ``<study>.csv`` of both folders (speed, load, orthogonal_100N, orthogonal_900N, v_vs_arc), pairs
-the cases and writes into ``--out``:
+Both runs must use ``--min-start`` at least ``models.engine_agreement.DECORRELATION_TIME`` (0.1 s), so that
+the compared windows begin after the two engines' trajectories have parted (docs/cross_check.md).  Reads
+``<study>.csv`` of both folders for each study of ``--studies`` (default: speed, load, orthogonal_100N,
+orthogonal_900N, v_vs_arc), pairs the cases and writes into ``--out``:
 
-* ``engine_agreement.csv``: per case both means, the relative difference and z, the difference in units
-  of the combined standard error (models/engine_agreement.py), of the total power (eqs. 14-18), the
-  audited dissipation, each component and the cage speed;
-* ``engine_agreement.json``: per quantity the number of cases both engines call converged, the largest
-  |z|, the fractions within 2 and within 3, and the largest relative difference;
+* ``engine_agreement.csv``: every paired case, converged in both engines or not, with both window starts,
+  both means, the relative difference and z, the difference in units of the combined standard error
+  (models/engine_agreement.py), of the total power (eqs. 14-18), the audited dissipation, each component and
+  the cage speed;
+* ``engine_agreement.json``: per quantity over every case and over the cases both engines call converged:
+  the number of cases, the median and largest |z| (against 0.674 for independent errors), the fractions
+  within 2 and within 3, and the largest relative difference; the cases not converged in one engine;
 * ``../figures/engine_agreement.png``: z of the total power and of the cage speed, case by case;
-* ``exudyn_study/<study>.csv``: the Exudyn rows themselves (the ODE rows are the study tables in
-  ``--out``).
+* ``engine_agreement/{ode,exudyn}/<study>.csv``: the rows compared.
 
-``--out`` must hold the ODE study's tables already (copied there after the study run); nothing is
-written when a CSV is missing or a case's engine is not the one expected.
+Nothing is written when a CSV is missing, a case's engine is not the one expected, or a window starts
+before the decorrelation time (unless ``--allow-correlated``).
 """
 from __future__ import annotations
 
@@ -41,8 +45,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ode", type=Path, required=True, help="study folder run with --engine ode")
     ap.add_argument("--exudyn", type=Path, required=True, help="study folder run with --engine exudyn")
     ap.add_argument("--out", type=Path, default=Path("docs/data"), help="data folder of the docs [docs/data]")
+    ap.add_argument("--studies", nargs="+", choices=STUDIES, default=list(STUDIES), help="studies to pair [all]")
+    ap.add_argument("--allow-correlated", action="store_true",
+                    help="accept windows that start before the decorrelation time (reported as such)")
     a = ap.parse_args(argv)
-    missing = [str(p) for d in (a.ode, a.exudyn) for p in (d / f"{s}.csv" for s in STUDIES) if not p.is_file()]
+    missing = [str(p) for d in (a.ode, a.exudyn) for p in (d / f"{s}.csv" for s in a.studies) if not p.is_file()]
     if missing:
         print(f"engine_agreement: missing study tables: {', '.join(missing)}", file=sys.stderr)
         return 2
@@ -50,9 +57,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"engine_agreement: --out {a.out} is not a folder (the data folder of the docs)", file=sys.stderr)
         return 2
     try:  # everything is read and compared before anything is written
-        ode = [r for s in STUDIES for r in read_csv(a.ode / f"{s}.csv")]
-        exu = [r for s in STUDIES for r in read_csv(a.exudyn / f"{s}.csv")]
-        rows = ea.compare_rows(ode, exu)
+        tables = {(e, s): read_csv(d / f"{s}.csv") for e, d in (("ode", a.ode), ("exudyn", a.exudyn))
+                  for s in a.studies}
+        rows = ea.compare_rows([r for s in a.studies for r in tables["ode", s]],
+                               [r for s in a.studies for r in tables["exudyn", s]])
     except (ValueError, ParameterError) as err:
         print(f"engine_agreement: {err}", file=sys.stderr)
         return 2
@@ -61,19 +69,34 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     # each case once (the v_vs_arc cases repeat some of the sweeps' cases)
     unique = list({r["case_id"]: r for r in rows}.values())
-    summary = {"cases_paired": len(unique),
+    early = [r["case_id"] for r in unique if not r["decorrelated"]]
+    if early and not a.allow_correlated:
+        print(f"engine_agreement: {len(early)} case(s) have a window starting before {ea.DECORRELATION_TIME:g} s "
+              f"(run both studies with --min-start {ea.DECORRELATION_TIME:g}): {', '.join(early[:5])}",
+              file=sys.stderr)
+        return 2
+    summary = {"studies": a.studies, "cases_paired": len(unique),
                "converged_both": sum(bool(r["converged_ode"] and r["converged_exudyn"]) for r in unique),
-               "z_limit": ea.Z_LIMIT, "quantities": ea.agreement_summary(unique)}
+               "decorrelation_time_s": ea.DECORRELATION_TIME, "decorrelated_cases": len(unique) - len(early),
+               "independent_median_abs_z": ea.INDEPENDENT_MEDIAN_ABS_Z, "z_limit": ea.Z_LIMIT,
+               "quantities": ea.agreement_summary(unique),
+               "quantities_converged_both": ea.agreement_summary(unique, converged_only=True),
+               "not_converged": [{"case_id": r["case_id"], "converged_ode": r["converged_ode"],
+                                  "converged_exudyn": r["converged_exudyn"],
+                                  "total_power_diff_rel": r["total_power_diff_rel"], "total_power_z": r["total_power_z"],
+                                  "cage_speed_diff_rel": r["cage_speed_diff_rel"], "cage_speed_z": r["cage_speed_z"]}
+                                 for r in unique if not (r["converged_ode"] and r["converged_exudyn"])]}
     fields = list(unique[0])
     lines = [",".join(fields)] + [",".join(_cell(r[f]) for f in fields) for r in unique]
     atomic_write_text(a.out / "engine_agreement.csv", "\n".join(lines) + "\n")
     atomic_write_text(a.out / "engine_agreement.json", strict_json(summary) + "\n")
-    (a.out / "exudyn_study").mkdir(exist_ok=True)
-    for s in STUDIES:
-        atomic_write_text(a.out / "exudyn_study" / f"{s}.csv", rows_to_csv(read_csv(a.exudyn / f"{s}.csv")))
-        prov = a.exudyn / f"{s}.provenance.json"
+    for (engine, s), table in tables.items():
+        folder = a.out / "engine_agreement" / engine
+        folder.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(folder / f"{s}.csv", rows_to_csv(table))
+        prov = (a.ode if engine == "ode" else a.exudyn) / f"{s}.provenance.json"
         if prov.is_file():
-            shutil.copyfile(prov, a.out / "exudyn_study" / prov.name)
+            shutil.copyfile(prov, folder / prov.name)
     _figure(unique, a.out.parent / "figures" / "engine_agreement.png")
     print(json.dumps(summary["quantities"]["total_power"]), file=sys.stderr)
     print(f"engine_agreement: {len(unique)} cases, {summary['converged_both']} converged in both engines; "

@@ -122,7 +122,7 @@ def test_decaying_transient_plus_ar1_noise():
     power = p_inf + a_p * np.exp(-tk / T) + ar1(n, 0.8, 60.0, rng)
     cage = w_inf + a_w * np.exp(-tk / T) + ar1(n, 0.95, 0.5, rng)
     t, acc, theta = accumulate(power, cage)
-    s = ss.analyse(t, acc, theta, tol=0.01)
+    s = ss.analyse(t, acc, theta, tol=0.01, continuation=0.0)  # this record alone (no continuation check)
     assert s.converged and s.transient_end_seen and s.reason == ""
     assert s.i1 == n and s.t1 == pytest.approx(0.6)
     # the right start: the transient left in the window biases the mean by less than its SE ...
@@ -131,7 +131,11 @@ def test_decaying_transient_plus_ar1_noise():
         assert bias < se
     # ... and little of the steady data is thrown away (exp(-t0/T) < 1e-4 would need t0 > 0.18 s)
     assert 2.0 * T < s.t0 < 8.0 * T
-    assert s.total_se_W == pytest.approx(ar1_se(n - s.i0, 0.8, 60.0), rel=0.25)
+    # the stationary error is the AR(1) closed form; the reported one adds the fitted drift beyond its
+    # scatter (window_mean), so it is at least that
+    w = ss.window_mean(power[s.i0:])
+    assert w.se_stationary == pytest.approx(ar1_se(n - s.i0, 0.8, 60.0), rel=0.25)
+    assert s.total_se_W == pytest.approx(w.se, rel=1e-12) and w.se >= w.se_stationary
     assert abs(s.total_W - p_inf) < 2.5 * s.total_se_W
     assert abs(s.cage_rad_s - w_inf) < 2.5 * s.cage_se_rad_s
     # the window mean is the exact accumulator mean
@@ -175,6 +179,87 @@ def test_sd_bound_when_the_window_is_short_against_the_correlation_time():
     m, se, tau, bound = ss.guarded_se(y)
     assert bound and tau > 5000 / ss.MIN_EFFECTIVE
     assert se >= float(np.std(y, ddof=1))
+
+
+def test_trend_of_a_noiseless_ramp_by_hand():
+    """y = 3 + 0.5 i (i = 0..n-1): the fitted drift across the window is the slope times n, its residuals
+    are zero, so the trend is infinitely significant, and the drift-covering error is at least the
+    offset D / 2 of the mean from the window's end level."""
+    n = 2000
+    y = 3.0 + 0.5 * np.arange(n)
+    w = ss.window_mean(y)
+    assert w.mean == pytest.approx(3.0 + 0.5 * (n - 1) / 2, rel=1e-12)
+    assert w.drift == pytest.approx(0.5 * n, rel=1e-9)
+    assert abs(w.z_trend) > 1e6
+    assert w.se >= 0.5 * w.drift * (1.0 - 1e-9)
+
+
+def test_trend_test_accepts_stationary_ar1():
+    """Stationary AR(1) (phi 0.9, tau = 19 observations) over 2000 observations (0.2 s): the trend
+    statistic is about standard normal, and the window is called stationary unless |z| > Z_TREND = 2.5
+    (two-sided normal tail 1.24 %).  The estimated standard error makes the measured false-rejection rate
+    a little higher (docs/model.md §10.1: 1.2-4.5 % over the AR(1) series tried); in 400 seeded records
+    at most 4 % are rejected (expected about 1.6 %, binomial s.d. 0.6 %).  The drift-covering error equals
+    the stationary one whenever |z| <= 1."""
+    rng = np.random.default_rng(21)
+    n, phi = 2000, 0.9
+    w = [ss.window_mean(ar1(n, phi, 1.0, rng)) for _ in range(400)]
+    z = np.array([x.z_trend for x in w])
+    assert 0.9 <= float(np.std(z)) <= 1.2 and abs(float(np.mean(z))) < 0.2
+    assert float(np.mean(np.abs(z) > ss.Z_TREND)) <= 0.04
+    assert all(x.se == x.se_stationary for x in w if abs(x.z_trend) <= 1.0)
+    # a whole run of it (both signals stationary, 0.3 s: the record 0.1 s shorter must be accepted too)
+    power, cage = 500.0 + ar1(3000, phi, 20.0, rng), 120.0 + ar1(3000, 0.99, 0.05, rng)
+    t, acc, theta = accumulate(power, cage)
+    s = ss.analyse(t, acc, theta, tol=0.01)
+    assert s.converged, s.reason
+    assert all(abs(v) <= ss.Z_TREND for v in s.z_trend)
+
+
+def _relaxing(n: int, T: float, amp: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Power 500 W (1 - amp e^(-t/T)) and cage speed 120 rad/s (1 - amp e^(-t/T)), each with AR(1) noise
+    (power: phi 0.8, sigma 60 W; cage: phi 0.95, sigma 0.5 rad/s)."""
+    tk = DT * (np.arange(n) + 0.5)
+    decay = 1.0 - amp * np.exp(-tk / T)
+    return 500.0 * decay + ar1(n, 0.8, 60.0, rng), 120.0 * decay + ar1(n, 0.95, 0.5, rng)
+
+
+def _window_mean_error(t0: float, t1: float, T: float, amp: float) -> float:
+    """Exact relative error of the window mean of 1 - amp e^(-t/T) against its limit 1:
+    amp T (e^(-t0/T) - e^(-t1/T)) / (t1 - t0)."""
+    return amp * T * (math.exp(-t0 / T) - math.exp(-t1 / T)) / (t1 - t0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_slow_exponential_drift_is_not_converged_until_it_is_below_the_tolerance(seed):
+    """Both signals relax by 10 % with T = 0.1 s under noise, checked every 5 ms as the run loop does.
+    At every check whose window mean is more than the 1 % tolerance off its limit (the exact error is
+    known in closed form) the criterion says not converged; it accepts within the 1 s bound, and there
+    the drift-covering errors cover the distance of both means from their limits.  The former rule
+    (MSER-5 window, the stationary standard errors at most 1 %, no trend test) accepts a window
+    more than 1 % off: the test is not vacuous."""
+    tol, T, amp = 0.01, 0.1, 0.1
+    n = 10_000
+    power, cage = _relaxing(n, T, amp, np.random.default_rng(seed))
+    t, acc, theta = accumulate(power, cage)
+    every = 50  # observations per 5 ms check
+    first, former_fooled, off = None, False, 0
+    for m in range(int(ss.MIN_WINDOW / DT), n + 1, every):
+        s = ss.analyse(t[:m + 1], acc[:m + 1], theta[:m + 1], tol=tol)
+        err = _window_mean_error(s.t0, s.t1, T, amp)
+        if err > tol:
+            off += 1
+            assert not s.converged, (s.t0, s.t1, err)
+            former = (s.transient_end_seen and s.t1 - s.t0 >= ss.MIN_WINDOW
+                      and ss.guarded_se(power[s.i0:m])[1] <= tol * 500.0
+                      and ss.guarded_se(cage[s.i0:m])[1] <= tol * 120.0)
+            former_fooled |= former
+        if s.converged and first is None:
+            first = s
+    assert off > 0 and former_fooled
+    assert first is not None and first.t1 < 1.0
+    assert abs(first.total_W - 500.0) < 3.0 * first.total_se_W
+    assert abs(first.cage_rad_s - 120.0) < 3.0 * first.cage_se_rad_s
 
 
 def test_real_case_goes_through_the_main_branch():

@@ -61,6 +61,9 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--tol", type=float,
                     help="stop a case when the standard errors of its mean total dissipated power and cage speed "
                          f"are below this fraction of the means [default {st.DEFAULT_RUN_OPTIONS['tol']:g}]")
+    ap.add_argument("--min-start", type=float,
+                    help="earliest start of each case's stable stage / s (the engine comparison's decorrelation "
+                         "time, docs/cross_check.md) [default 0: where MSER-5 puts it]")
     ap.add_argument("--quick", action="store_true",
                     help=f"smoke test: {QUICK_ROLLERS} rollers, t_max {QUICK_T_MAX:g} s, reduced sweeps")
     ap.add_argument("--retry-failed", action="store_true", help="run again the cases recorded as failed")
@@ -85,6 +88,8 @@ def build_specs(a: argparse.Namespace) -> list[st.CaseSpec]:
         opts["t_max"] = a.t_max
     if a.tol is not None:
         opts["tol"] = a.tol
+    if a.min_start is not None:
+        opts["min_start"] = a.min_start
     extra: dict[str, object] = {}
     speeds, loads, pockets = st.PAPER_SPEEDS_RPM, st.PAPER_LOADS_N, st.V_GRID_POCKETS + (st.ARC,)
     if a.quick:
