@@ -268,7 +268,8 @@ def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.
     The window starts at the later of the MSER-5 truncation points of the total dissipated
     power and the cage speed, and not before ``min_start`` (s), and ends at the last sample.
     Converged when both MSER minimisers lie in the first half of the run, the window is at least
-    ``min_window`` (s) long, neither signal drifts (:func:`drifts`) and both drift-covering standard errors (:func:`window_mean` with
+    ``min_window`` (s) long, neither signal drifts (:func:`drifts`) and both drift-covering
+    standard errors (:func:`window_mean` with
     ``min_effective``) are at most ``tol`` times their means, and the same held for the record
     that ended ``continuation`` (s) earlier; otherwise ``reason`` says which condition failed."""
     t = np.asarray(t, dtype=float)
@@ -290,7 +291,8 @@ def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.
     mp, sp, mc, sc = wp.mean, wp.se, wc.mean, wc.se
     dt = float(np.mean(np.diff(t)))
     t0, t1 = float(t[i0]), float(t[i1])
-    stats = dict(total_W=mp, total_se_W=sp, cage_rad_s=mc, cage_se_rad_s=sc, bound_used=(wp.bound_used, wc.bound_used),
+    stats = dict(total_W=mp, total_se_W=sp, cage_rad_s=mc, cage_se_rad_s=sc,
+                 bound_used=(wp.bound_used, wc.bound_used),
                  tau_total_s=float(wp.tau * dt), tau_cage_s=float(wc.tau * dt), tol=tol,
                  z_trend=(wp.z_trend, wc.z_trend), drift=(wp.drift, wc.drift), min_start=min_start)
     reasons = []

@@ -83,7 +83,8 @@ def main(argv: list[str] | None = None) -> int:
                "quantities_converged_both": ea.agreement_summary(unique, converged_only=True),
                "not_converged": [{"case_id": r["case_id"], "converged_ode": r["converged_ode"],
                                   "converged_exudyn": r["converged_exudyn"],
-                                  "total_power_diff_rel": r["total_power_diff_rel"], "total_power_z": r["total_power_z"],
+                                  "total_power_diff_rel": r["total_power_diff_rel"],
+                                  "total_power_z": r["total_power_z"],
                                   "cage_speed_diff_rel": r["cage_speed_diff_rel"], "cage_speed_z": r["cage_speed_z"]}
                                  for r in unique if not (r["converged_ode"] and r["converged_exudyn"])]}
     fields = list(unique[0])

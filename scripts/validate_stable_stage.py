@@ -5,7 +5,8 @@
         [--cache out/validation] [--t-long 2.0] [--workers 1]
 
 For each case (the arc pocket at 24 000 r/min / 100 N, the V pockets 60/70, 70/60 and 60/60 at
-100 N, and the default V 40/50 case), ODE engine at the default step from the balanced start:
+100 N, the default V 40/50 case, and the V pocket 50/70 at 21 000 r/min / 100 N, whose set changes
+its speed after 0.4 s), ODE engine at the default step from the balanced start:
 
 * the criterion run: ``run_case`` until the standard errors of the total dissipated power and
   the cage speed are below ``--tol`` of their means (models/stable_stage.py);
@@ -42,6 +43,7 @@ CASES: dict[str, dict[str, object]] = {
     "v70_60_n24000_W100": {"pocket__alpha_deg": 70.0, "pocket__beta_deg": 60.0},
     "v60_60_n24000_W100": {"pocket__alpha_deg": 60.0, "pocket__beta_deg": 60.0},
     "default_v40_50_n24000_W100": {},
+    "v50_70_n21000_W100": {"operating__inner_speed_rpm": 21000.0, "pocket__alpha_deg": 50.0, "pocket__beta_deg": 70.0},
 }
 ENGINE = "ode"
 

@@ -22,8 +22,8 @@ DATA = Path(__file__).resolve().parents[1] / "docs" / "data"
 STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
 
 
-def _row(case: str, engine: str, total: float, se: float, converged: bool = True) -> dict:
-    row = {"study": "load", "case_id": case, "engine": engine, "converged": converged}
+def _row(case: str, engine: str, total: float, se: float, converged: bool = True, t0: float = 0.1) -> dict:
+    row = {"study": "load", "case_id": case, "engine": engine, "converged": converged, "window_t0_s": t0}
     for _, mean, err in ea.QUANTITIES:
         row[mean], row[err] = total, se
     return row
@@ -42,11 +42,31 @@ def test_pairs_cases_and_scales_the_difference_by_the_combined_error():
         ea.compare_rows(exu, ode)
 
 
-def test_summary_counts_only_cases_both_engines_call_converged():
+def test_summary_lists_every_case_and_the_converged_subset():
     ode = [_row("a", "ode", 103.0, 3.0), _row("b", "ode", 200.0, 1.0, converged=False)]
     exu = [_row("a", "exudyn", 99.0, 4.0), _row("b", "exudyn", 100.0, 1.0)]
-    s = ea.agreement_summary(ea.compare_rows(ode, exu))["total_power"]
+    rows = ea.compare_rows(ode, exu)
+    every = ea.agreement_summary(rows)["total_power"]
+    assert (every["cases"], every["max_abs_z"]) == (2, pytest.approx(100.0 / math.sqrt(2.0)))
+    s = ea.agreement_summary(rows, converged_only=True)["total_power"]
     assert (s["cases"], s["max_abs_z"], s["within_2"]) == (1, pytest.approx(0.8), 1.0)
+
+
+def test_windows_before_the_decorrelation_time_are_flagged():
+    ode = [_row("a", "ode", 1.0, 1.0, t0=ea.DECORRELATION_TIME), _row("b", "ode", 1.0, 1.0, t0=0.02)]
+    exu = [_row("a", "exudyn", 1.0, 1.0, t0=0.3), _row("b", "exudyn", 1.0, 1.0, t0=0.2)]
+    flags = {r["case_id"]: r["decorrelated"] for r in ea.compare_rows(ode, exu)}
+    assert flags == {"a": True, "b": False}
+
+
+def test_decorrelation_time_lies_beyond_the_measured_parting_of_the_trajectories():
+    """docs/data/engine_decorrelation.json (scripts/engine_decorrelation.py): in every case measured the two
+    engines' r.m.s. difference reached the signals' scatter before DECORRELATION_TIME, with a margin of 2."""
+    d = json.loads((DATA / "engine_decorrelation.json").read_text(encoding="utf-8"))
+    times = [v["parting_time_s"] for c in d["cases"].values() for v in c.values()]
+    assert len(times) == 6 and all(math.isfinite(x) for x in times)
+    assert d["largest_parting_time_s"] == max(times)
+    assert 2.0 * max(times) <= ea.DECORRELATION_TIME + 1e-12
 
 
 @pytest.mark.parametrize("overrides", [
@@ -54,9 +74,9 @@ def test_summary_counts_only_cases_both_engines_call_converged():
     {"pocket__shape": "arc", "operating__inner_speed_rpm": 12000.0},  # the conformal film
 ], ids=["v40_50_900N", "arc_12000rpm"])
 def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
-    """One balanced start, then each engine to its own converged stable stage: every compared mean
-    agrees within 3 combined standard errors or 1 % (models.engine_agreement.agrees).  The
-    trajectories part after some 50 ms, so most of each 100 ms window is an independent sample."""
+    """One balanced start, then each engine to its own converged stable stage, both starting no earlier
+    than DECORRELATION_TIME, after the trajectories have parted: every compared mean agrees within 3
+    combined standard errors or 1 % (models.engine_agreement.agrees)."""
     from vpocket_crb.models.case import run_case
     from vpocket_crb.models.steady_start import balanced_start
     from vpocket_crb.models.study import make_spec, row_from_summary
@@ -66,10 +86,11 @@ def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
     rows = {}
     for engine in ("ode", "exudyn"):
         s, arr, _ = run_case(BearingParams().replace(**overrides), engine=engine, state=(start.q0, start.v0),
-                             sensors=False)
+                             sensors=False, min_start=ea.DECORRELATION_TIME)
         assert s["stable_converged"], s["stable_stage"]
         rows[engine] = row_from_summary(spec, s, arr)
     (cmp,) = ea.compare_rows([rows["ode"]], [rows["exudyn"]])
+    assert cmp["decorrelated"]
     print({name: (round(cmp[f"{name}_z"], 2), f'{cmp[f"{name}_diff_rel"]:.1e}') for name, _, _ in ea.QUANTITIES})
     for name, _, _ in ea.QUANTITIES:
         z, d = cmp[f"{name}_z"], cmp[f"{name}_diff_rel"]

@@ -307,3 +307,32 @@ def test_tables_show_the_standard_error():
     assert rt.pm(new, "total_power_W", 1) == "500.0 (± 4.5)"
     assert rt.pm({"pocket_power_W": "40.0", "pocket_power_sd_W": "0.5"}, "pocket_power_W", 2) == "40.00 (± 0.50)"
     assert rt.has_se([new]) and not rt.has_se([{"pocket_power_W": "1"}])
+
+
+def test_default_case_against_the_5_s_reference():
+    """The default case (26 rollers, 24 000 r/min, 100 N, V 40/50, ODE engine, balanced start) run to its
+    stable stage: converged, confirmed by the continuation, and both its total dissipated power and its
+    cage speed lie within 3 of their drift-covering standard errors of the mean of the two 5 s reference
+    runs (docs/data/reference_default.json, means over 2-5 s from above and from below, an independent
+    long-run answer).  Under the former rule the cage speed stopped at 105 ms, 0.45 % (over 20 of its
+    standard errors) below the reference."""
+    import json
+    from pathlib import Path
+
+    from vpocket_crb.models.case import run_case
+    from vpocket_crb.models.parameters import BearingParams
+
+    ref = json.loads((Path(__file__).resolve().parents[1] / "docs" / "data" / "reference_default.json")
+                     .read_text(encoding="utf-8"))
+    runs = list(ref["runs"].values())
+    ref_total = float(np.mean([r["dissipated_power_W"]["total"] for r in runs]))
+    ref_cage = float(np.mean([r["cage_speed_rad_s"] for r in runs]))
+    summary, _, _ = run_case(BearingParams(), engine="ode")
+    st = summary["stable_stage"]
+    assert summary["stable_converged"], st["reason"]
+    t0, t1 = summary["stable_window_s"]
+    assert t1 - t0 >= ss.MIN_WINDOW and t1 >= ss.MIN_WINDOW + ss.CONTINUATION
+    total, total_se = summary["dissipated_power_W"]["total"], summary["dissipated_power_W_se"]["total"]
+    cage, cage_se = summary["cage_speed_rad_s"], summary["cage_speed_rad_s_se"]
+    assert abs(total - ref_total) <= 3.0 * total_se, (total, total_se, ref_total)
+    assert abs(cage - ref_cage) <= 3.0 * cage_se, (cage, cage_se, ref_cage)
