@@ -49,8 +49,9 @@ STARTS: tuple[str, ...] = ("balanced", "epicyclic")
 ENGINE = "exudyn"
 #: Engine of the studies (paper study, uncertainty, thermal): the hand-written ODE twin, which integrates
 #: the same equations with the same contact laws, step and start at 4-5 times less cost per step.  Its
-#: stable means agree with the Exudyn model's over the whole paper study (docs/results.md, "Both engines
-#: over the whole study"; tests/test_engine_agreement.py); ``--engine exudyn`` runs a study on the model.
+#: stable means agree with the Exudyn model's on windows after the trajectories have parted (docs/results.md,
+#: "Both engines on decorrelated windows"; tests/test_engine_agreement.py); ``--engine exudyn`` runs a
+#: study on the model.
 STUDY_ENGINE = "ode"
 START = "balanced"
 #: With the epicyclic start: roller and cage speeds as a fraction of the epicyclic speeds.

@@ -155,7 +155,7 @@ def replace_block(page: str, name: str, body: str) -> str:
     return pat.sub(lambda m: m.group(1) + body + "\n" + m.group(2), page)
 
 
-LONG_RUN_S = 0.2  # s; a stable-stage run longer than this is one the error, not the shortest window, set
+LONG_RUN_S = 0.3  # s; a run longer than this is one its error or a drift set, not the shortest window and continuation
 
 
 def study_facts(studies: list[list[dict[str, str]]]) -> dict[str, str]:
@@ -179,32 +179,34 @@ def study_facts(studies: list[list[dict[str, str]]]) -> dict[str, str]:
             "study_long_share": f"{100 * sum(t for t in sims if t > LONG_RUN_S) / sum(sims):.0f} %"}
 
 
-def agreement_table(summary: dict) -> str:
-    """Per quantity of docs/data/engine_agreement.json: how the two engines' means compare."""
+def agreement_table(summary: dict, key: str = "quantities") -> str:
+    """Per quantity of docs/data/engine_agreement.json (``key``: over every case, or
+    ``quantities_converged_both``): how the two engines' means compare."""
     names = {"total_power": "total power loss, eqs. 14-18", "dissipated_total": "total dissipated power",
              "pocket_power": "pocket, eq. 14", "raceway_inner_power": "inner raceway, eq. 15",
              "raceway_outer_power": "outer raceway, eq. 15", "churning_power": "churning, eq. 16",
              "cage_guide_power": "cage guide land, eq. 17", "cage_speed": "cage speed"}
     lines = [r"| quantity | cases | median \|z\| | within 2 SE | within 3 SE | largest \|z\| "
              r"| median \|difference\| | largest \|difference\| |", "|---|---|---|---|---|---|---|---|"]
-    for key, q in summary["quantities"].items():
-        lines.append(f"| {names.get(key, key)} | {q['cases']} | {q['median_abs_z']:.2f} "
+    for name, q in summary[key].items():
+        lines.append(f"| {names.get(name, name)} | {q['cases']} | {q['median_abs_z']:.2f} "
                      f"| {100 * q['within_2']:.1f} % | {100 * q['within_limit']:.1f} % | {q['max_abs_z']:.1f} "
                      f"| {100 * q['median_abs_diff_rel']:.3f} % | {100 * q['max_abs_diff_rel']:.2f} % |")
     return "\n".join(lines)
 
 
 def agreement_exceptions(rows: list[dict[str, str]]) -> str:
-    """Cases converged in both engines whose means do not agree (models.engine_agreement.agrees), with the
-    quantities and their z."""
+    """Cases whose means do not agree (models.engine_agreement.agrees), with the quantities and their z;
+    a case one engine did not converge says so."""
     from vpocket_crb.models.engine_agreement import QUANTITIES, agrees
 
     out = []
     for r in rows:
-        if r["converged_ode"] != "True" or r["converged_exudyn"] != "True":
-            continue
         bad = [f"{name.replace('_power', '').replace('_', ' ')} {f(r, name + '_z'):+.1f}"
                for name, _, _ in QUANTITIES if not agrees(f(r, name + "_z"), f(r, name + "_diff_rel"))]
+        open_ = [e for e in ("ode", "exudyn") if r[f"converged_{e}"] != "True"]
+        if open_:
+            bad.append(f"not converged in {' and '.join(open_)}")
         if bad:
             out.append(f"{r['case_id']} ({', '.join(bad)})")
     return "; ".join(out) if out else "none"
@@ -283,8 +285,12 @@ def main(argv: list[str] | None = None) -> int:
     if (a.data / "engine_agreement.json").is_file():
         agreement = json.loads((a.data / "engine_agreement.json").read_text(encoding="utf-8"))
         page = replace_block(page, "engine_agreement", agreement_table(agreement))
+        page = replace_block(page, "engine_agreement_converged",
+                             agreement_table(agreement, "quantities_converged_both"))
         vals.update(agreement_cases=f"{agreement['cases_paired']}",
                     agreement_converged=f"{agreement['converged_both']}",
+                    agreement_studies=", ".join(agreement["studies"]),
+                    agreement_decorrelation=f"{1e3 * agreement['decorrelation_time_s']:g} ms",
                     agreement_exceptions=agreement_exceptions(read(a.data / "engine_agreement.csv")))
     page = fill_values(page, vals)
     return update_generated_pages({a.page: page}, a.check, "scripts/results_tables.py")
