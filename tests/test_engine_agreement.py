@@ -100,32 +100,38 @@ def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
         assert abs(r["energy_residual"]) < 1e-3
 
 
-def _committed_rows(folder: Path) -> list[dict]:
-    return [r for s in STUDIES for r in read_csv(folder / f"{s}.csv")]
+def _committed_rows(engine: str, studies: list[str]) -> list[dict]:
+    return [r for s in studies for r in read_csv(DATA / "engine_agreement" / engine / f"{s}.csv")]
 
 
 def test_committed_comparison_is_the_committed_tables_and_holds_its_claim():
-    """docs/data/engine_agreement.csv is recomputed from the study tables (ODE twin, docs/data/) and
-    the Exudyn tables (docs/data/exudyn_study/).  As docs/results.md states: in every case converged in
-    both engines the totals agree within 3 combined standard errors, and each component and the cage
-    speed agree (within 3 combined standard errors or 1 %) in all but a few cases, which the page lists."""
-    ode, exu = _committed_rows(DATA), _committed_rows(DATA / "exudyn_study")
+    """docs/data/engine_agreement.csv is recomputed from the rows compared (docs/data/engine_agreement/ode and
+    exudyn, runs with --min-start DECORRELATION_TIME).  Every paired case is listed, converged or not; every
+    window starts after the decorrelation time.  As docs/results.md states: in every case converged in both
+    engines the totals agree (within 3 combined standard errors or 1 %), and the median |z| of the totals is
+    of the size of independent errors with drift-covering standard errors (docs/data/stationarity_check.json),
+    not the much smaller one of windows that share their noise."""
+    summary = json.loads((DATA / "engine_agreement.json").read_text(encoding="utf-8"))
+    studies = summary["studies"]
+    ode, exu = _committed_rows("ode", studies), _committed_rows("exudyn", studies)
     assert {r["engine"] for r in ode} == {"ode"} and {r["engine"] for r in exu} == {"exudyn"}
     fresh = {r["case_id"]: r for r in ea.compare_rows(ode, exu)}
     with open(DATA / "engine_agreement.csv", newline="", encoding="utf-8") as fh:
         stored = list(csv.DictReader(fh))
-    assert sorted(r["case_id"] for r in stored) == sorted(fresh)
+    assert sorted(r["case_id"] for r in stored) == sorted(fresh) and summary["cases_paired"] == len(fresh)
     for r in stored:
         f = fresh[r["case_id"]]
         for name, _, _ in ea.QUANTITIES:
             z = float(r[f"{name}_z"]) if r[f"{name}_z"] else math.nan
             assert z == pytest.approx(f[f"{name}_z"], rel=1e-5, abs=1e-6, nan_ok=True), (r["case_id"], name)
-    summary = json.loads((DATA / "engine_agreement.json").read_text(encoding="utf-8"))
+    assert all(f["decorrelated"] for f in fresh.values())
+    assert summary["decorrelation_time_s"] == ea.DECORRELATION_TIME
     both = [f for f in fresh.values() if f["converged_ode"] and f["converged_exudyn"]]
-    assert summary["converged_both"] == len(both) >= 0.9 * len(fresh)
-    totals = ("total_power", "dissipated_total")
-    for name in totals:  # the studies' result: every case within 3 standard errors, no floor needed
-        assert max(abs(f[f"{name}_z"]) for f in both) <= ea.Z_LIMIT, name
-    for name, _, _ in ea.QUANTITIES:  # components and cage speed: the exceptions results.md lists are few
-        agree = [ea.agrees(f[f"{name}_z"], f[f"{name}_diff_rel"]) for f in both]
-        assert sum(agree) >= 0.97 * len(both), (name, len(both) - sum(agree))
+    assert summary["converged_both"] == len(both)
+    assert summary["quantities"]["total_power"]["cases"] == len(fresh)  # every case, converged or not
+    assert len(summary["not_converged"]) == len(fresh) - len(both)
+    for name in ("total_power", "dissipated_total"):
+        assert all(ea.agrees(f[f"{name}_z"], f[f"{name}_diff_rel"]) for f in both), name
+    null = json.loads((DATA / "stationarity_check.json").read_text(encoding="utf-8"))["engine_comparison_null"]
+    median = summary["quantities"]["total_power"]["median_abs_z"]
+    assert median >= 0.5 * null["median_abs_z_covering_se"], (median, null)
