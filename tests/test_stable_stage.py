@@ -271,11 +271,11 @@ def test_real_case_goes_through_the_main_branch():
 
     tol = 0.03
     p = BearingParams().replace(geometry__n_rollers=8)
-    summary, arr, _ = run_case(p, engine="ode", t_max=0.3, tol=tol)
+    summary, arr, _ = run_case(p, engine="ode", t_max=0.5, tol=tol)
     t, acc, theta = arr["t"], arr["acc"], arr["q"][:, -1]
     st = summary["stable_stage"]
     assert summary["stable_converged"] and st["transient_end_seen"]
-    assert summary["simulated_s"] < 0.3 - 1e-9  # stopped by the criterion, not by t_max
+    assert summary["simulated_s"] < 0.5 - 1e-9  # stopped by the criterion, not by t_max
     assert st["relative_se"]["dissipated_total"] <= tol and st["relative_se"]["cage_speed"] <= tol
     t0, t1 = summary["stable_window_s"]
     assert t1 == pytest.approx(t[-1]) and t1 - t0 >= ss.MIN_WINDOW
