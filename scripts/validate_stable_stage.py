@@ -191,6 +191,18 @@ def study_cost_estimate(data: Path, tol: float, t_max: float = 1.0, start_s: flo
             "cases_at_t_max_estimate": capped, "tol": tol}
 
 
+def _has_column(data: Path, column: str) -> bool:
+    """Whether every study CSV of STUDY_CSVS in ``data`` exists and has ``column``."""
+    for name in STUDY_CSVS:
+        path = data / f"{name}.csv"
+        if not path.is_file():
+            return False
+        with open(path, newline="") as fh:
+            if column not in (next(csv.reader(fh), None) or []):
+                return False
+    return True
+
+
 def write_csv(path: Path, rows: list[dict[str, object]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv")
@@ -233,6 +245,10 @@ def main(argv: list[str] | None = None) -> int:
 
     replay = [r for c in CASES for r in min_window_replay(c, paths[("long", c)], a.tol, CHECK_EVERY)]
     write_csv(a.out.with_name(a.out.stem + "_min_window.csv"), replay)
+    if not _has_column(a.out.parent, "total_power_sd_W"):  # tables of a criterion with standard errors
+        print(f"written {a.out} and {a.out.with_name(a.out.stem + '_min_window.csv')} (the study-cost estimate "
+              "needs the sub-window s.d. columns of the earlier study tables; not written)")
+        return 0
     cost = study_cost_estimate(a.out.parent, a.tol)
     fd, tmp = tempfile.mkstemp(dir=a.out.parent, suffix=".json")
     with os.fdopen(fd, "w") as fh:
