@@ -135,3 +135,30 @@ def test_committed_comparison_is_the_committed_tables_and_holds_its_claim():
     null = json.loads((DATA / "stationarity_check.json").read_text(encoding="utf-8"))["engine_comparison_null"]
     median = summary["quantities"]["total_power"]["median_abs_z"]
     assert median >= 0.5 * null["median_abs_z_covering_se"], (median, null)
+
+
+def test_script_refuses_windows_before_the_decorrelation_time(tmp_path):
+    """scripts/engine_agreement.py: a case whose window starts before DECORRELATION_TIME (a run without
+    --min-start) stops the comparison with exit 2 and nothing written; --allow-correlated reports it."""
+    import importlib.util
+    import shutil
+
+    spec = importlib.util.spec_from_file_location("engine_agreement_script",
+                                                  DATA.parents[1] / "scripts" / "engine_agreement.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    ode, exu, out = tmp_path / "ode", tmp_path / "exudyn", tmp_path / "data"
+    for d in (ode, exu, out):
+        d.mkdir()
+    shutil.copyfile(DATA / "engine_agreement" / "exudyn" / "v_vs_arc.csv", exu / "v_vs_arc.csv")
+    with open(DATA / "engine_agreement" / "ode" / "v_vs_arc.csv", newline="", encoding="utf-8") as fh:
+        lines = list(csv.reader(fh))
+    col = lines[0].index("window_t0_s")
+    lines[1][col] = "0.02"
+    with open(ode / "v_vs_arc.csv", "w", newline="", encoding="utf-8") as fh:
+        csv.writer(fh).writerows(lines)
+    argv = ["--ode", str(ode), "--exudyn", str(exu), "--out", str(out), "--studies", "v_vs_arc"]
+    assert script.main(argv) == 2 and not any(out.iterdir())
+    assert script.main(argv + ["--allow-correlated"]) == 0
+    summary = json.loads((out / "engine_agreement.json").read_text(encoding="utf-8"))
+    assert summary["decorrelated_cases"] == summary["cases_paired"] - 1
