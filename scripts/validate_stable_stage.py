@@ -5,7 +5,8 @@
         [--cache out/validation] [--t-long 2.0] [--workers 1]
 
 For each case (the arc pocket at 24 000 r/min / 100 N, the V pockets 60/70, 70/60 and 60/60 at
-100 N, and the default V 40/50 case), ODE engine at the default step from the balanced start:
+100 N, the default V 40/50 case, and the V pocket 50/70 at 21 000 r/min / 100 N, whose set changes
+its speed after 0.4 s), ODE engine at the default step from the balanced start:
 
 * the criterion run: ``run_case`` until the standard errors of the total dissipated power and
   the cage speed are below ``--tol`` of their means (models/analysis/stable_stage.py);
@@ -42,6 +43,7 @@ CASES: dict[str, dict[str, object]] = {
     "v70_60_n24000_W100": {"pocket__alpha_deg": 70.0, "pocket__beta_deg": 60.0},
     "v60_60_n24000_W100": {"pocket__alpha_deg": 60.0, "pocket__beta_deg": 60.0},
     "default_v40_50_n24000_W100": {},
+    "v50_70_n21000_W100": {"operating__inner_speed_rpm": 21000.0, "pocket__alpha_deg": 50.0, "pocket__beta_deg": 70.0},
 }
 ENGINE = "ode"
 
@@ -189,6 +191,18 @@ def study_cost_estimate(data: Path, tol: float, t_max: float = 1.0, start_s: flo
             "cases_at_t_max_estimate": capped, "tol": tol}
 
 
+def _has_column(data: Path, column: str) -> bool:
+    """Whether every study CSV of STUDY_CSVS in ``data`` exists and has ``column``."""
+    for name in STUDY_CSVS:
+        path = data / f"{name}.csv"
+        if not path.is_file():
+            return False
+        with open(path, newline="") as fh:
+            if column not in (next(csv.reader(fh), None) or []):
+                return False
+    return True
+
+
 def write_csv(path: Path, rows: list[dict[str, object]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".csv")
@@ -231,6 +245,10 @@ def main(argv: list[str] | None = None) -> int:
 
     replay = [r for c in CASES for r in min_window_replay(c, paths[("long", c)], a.tol, CHECK_EVERY)]
     write_csv(a.out.with_name(a.out.stem + "_min_window.csv"), replay)
+    if not _has_column(a.out.parent, "total_power_sd_W"):  # tables of a criterion with standard errors
+        print(f"written {a.out} and {a.out.with_name(a.out.stem + '_min_window.csv')} (the study-cost estimate "
+              "needs the sub-window s.d. columns of the earlier study tables; not written)")
+        return 0
     cost = study_cost_estimate(a.out.parent, a.tol)
     fd, tmp = tempfile.mkstemp(dir=a.out.parent, suffix=".json")
     with os.fdopen(fd, "w") as fh:

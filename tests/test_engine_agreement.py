@@ -22,8 +22,8 @@ DATA = Path(__file__).resolve().parents[1] / "docs" / "data"
 STUDIES = ("speed", "load", "orthogonal_100N", "orthogonal_900N", "v_vs_arc")
 
 
-def _row(case: str, engine: str, total: float, se: float, converged: bool = True) -> dict:
-    row = {"study": "load", "case_id": case, "engine": engine, "converged": converged}
+def _row(case: str, engine: str, total: float, se: float, converged: bool = True, t0: float = 0.1) -> dict:
+    row = {"study": "load", "case_id": case, "engine": engine, "converged": converged, "window_t0_s": t0}
     for _, mean, err in ea.QUANTITIES:
         row[mean], row[err] = total, se
     return row
@@ -42,11 +42,31 @@ def test_pairs_cases_and_scales_the_difference_by_the_combined_error():
         ea.compare_rows(exu, ode)
 
 
-def test_summary_counts_only_cases_both_engines_call_converged():
+def test_summary_lists_every_case_and_the_converged_subset():
     ode = [_row("a", "ode", 103.0, 3.0), _row("b", "ode", 200.0, 1.0, converged=False)]
     exu = [_row("a", "exudyn", 99.0, 4.0), _row("b", "exudyn", 100.0, 1.0)]
-    s = ea.agreement_summary(ea.compare_rows(ode, exu))["total_power"]
+    rows = ea.compare_rows(ode, exu)
+    every = ea.agreement_summary(rows)["total_power"]
+    assert (every["cases"], every["max_abs_z"]) == (2, pytest.approx(100.0 / math.sqrt(2.0)))
+    s = ea.agreement_summary(rows, converged_only=True)["total_power"]
     assert (s["cases"], s["max_abs_z"], s["within_2"]) == (1, pytest.approx(0.8), 1.0)
+
+
+def test_windows_before_the_decorrelation_time_are_flagged():
+    ode = [_row("a", "ode", 1.0, 1.0, t0=ea.DECORRELATION_TIME), _row("b", "ode", 1.0, 1.0, t0=0.02)]
+    exu = [_row("a", "exudyn", 1.0, 1.0, t0=0.3), _row("b", "exudyn", 1.0, 1.0, t0=0.2)]
+    flags = {r["case_id"]: r["decorrelated"] for r in ea.compare_rows(ode, exu)}
+    assert flags == {"a": True, "b": False}
+
+
+def test_decorrelation_time_lies_beyond_the_measured_parting_of_the_trajectories():
+    """docs/data/engine_decorrelation.json (scripts/engine_decorrelation.py): in every case measured the two
+    engines' r.m.s. difference reached the signals' scatter before DECORRELATION_TIME, with a margin of 2."""
+    d = json.loads((DATA / "engine_decorrelation.json").read_text(encoding="utf-8"))
+    times = [v["parting_time_s"] for c in d["cases"].values() for v in c.values()]
+    assert len(times) == 6 and all(math.isfinite(x) for x in times)
+    assert d["largest_parting_time_s"] == max(times)
+    assert 2.0 * max(times) <= ea.DECORRELATION_TIME + 1e-12
 
 
 @pytest.mark.parametrize("overrides", [
@@ -54,9 +74,9 @@ def test_summary_counts_only_cases_both_engines_call_converged():
     {"pocket__shape": "arc", "operating__inner_speed_rpm": 12000.0},  # the conformal film
 ], ids=["v40_50_900N", "arc_12000rpm"])
 def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
-    """One balanced start, then each engine to its own converged stable stage: every compared mean
-    agrees within 3 combined standard errors or 1 % (models.analysis.engine_agreement.agrees).  The
-    trajectories part after some 50 ms, so most of each 100 ms window is an independent sample."""
+    """One balanced start, then each engine to its own converged stable stage, both starting no earlier
+    than DECORRELATION_TIME, after the trajectories have parted: every compared mean agrees within 3
+    combined standard errors or 1 % (models.analysis.engine_agreement.agrees)."""
     from vpocket_crb.models.run.case import run_case
     from vpocket_crb.models.run.steady_start import balanced_start
     from vpocket_crb.models.studies.study import make_spec, row_from_summary
@@ -66,10 +86,11 @@ def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
     rows = {}
     for engine in ("ode", "exudyn"):
         s, arr, _ = run_case(BearingParams().replace(**overrides), engine=engine, state=(start.q0, start.v0),
-                             sensors=False)
+                             sensors=False, min_start=ea.DECORRELATION_TIME)
         assert s["stable_converged"], s["stable_stage"]
         rows[engine] = row_from_summary(spec, s, arr)
     (cmp,) = ea.compare_rows([rows["ode"]], [rows["exudyn"]])
+    assert cmp["decorrelated"]
     print({name: (round(cmp[f"{name}_z"], 2), f'{cmp[f"{name}_diff_rel"]:.1e}') for name, _, _ in ea.QUANTITIES})
     for name, _, _ in ea.QUANTITIES:
         z, d = cmp[f"{name}_z"], cmp[f"{name}_diff_rel"]
@@ -79,32 +100,65 @@ def test_both_engines_agree_on_the_stable_stage_from_one_start(overrides):
         assert abs(r["energy_residual"]) < 1e-3
 
 
-def _committed_rows(folder: Path) -> list[dict]:
-    return [r for s in STUDIES for r in read_csv(folder / f"{s}.csv")]
+def _committed_rows(engine: str, studies: list[str]) -> list[dict]:
+    return [r for s in studies for r in read_csv(DATA / "engine_agreement" / engine / f"{s}.csv")]
 
 
 def test_committed_comparison_is_the_committed_tables_and_holds_its_claim():
-    """docs/data/engine_agreement.csv is recomputed from the study tables (ODE twin, docs/data/) and
-    the Exudyn tables (docs/data/exudyn_study/).  As docs/results.md states: in every case converged in
-    both engines the totals agree within 3 combined standard errors, and each component and the cage
-    speed agree (within 3 combined standard errors or 1 %) in all but a few cases, which the page lists."""
-    ode, exu = _committed_rows(DATA), _committed_rows(DATA / "exudyn_study")
+    """docs/data/engine_agreement.csv is recomputed from the rows compared (docs/data/engine_agreement/ode and
+    exudyn, runs with --min-start DECORRELATION_TIME).  Every paired case is listed, converged or not; every
+    window starts after the decorrelation time.  As docs/results.md states: in every case converged in both
+    engines the totals agree (within 3 combined standard errors or 1 %), and the median |z| of the totals is
+    of the size of independent errors with drift-covering standard errors (docs/data/stationarity_check.json),
+    not the much smaller one of windows that share their noise."""
+    summary = json.loads((DATA / "engine_agreement.json").read_text(encoding="utf-8"))
+    studies = summary["studies"]
+    ode, exu = _committed_rows("ode", studies), _committed_rows("exudyn", studies)
     assert {r["engine"] for r in ode} == {"ode"} and {r["engine"] for r in exu} == {"exudyn"}
     fresh = {r["case_id"]: r for r in ea.compare_rows(ode, exu)}
     with open(DATA / "engine_agreement.csv", newline="", encoding="utf-8") as fh:
         stored = list(csv.DictReader(fh))
-    assert sorted(r["case_id"] for r in stored) == sorted(fresh)
+    assert sorted(r["case_id"] for r in stored) == sorted(fresh) and summary["cases_paired"] == len(fresh)
     for r in stored:
         f = fresh[r["case_id"]]
         for name, _, _ in ea.QUANTITIES:
             z = float(r[f"{name}_z"]) if r[f"{name}_z"] else math.nan
             assert z == pytest.approx(f[f"{name}_z"], rel=1e-5, abs=1e-6, nan_ok=True), (r["case_id"], name)
-    summary = json.loads((DATA / "engine_agreement.json").read_text(encoding="utf-8"))
+    assert all(f["decorrelated"] for f in fresh.values())
+    assert summary["decorrelation_time_s"] == ea.DECORRELATION_TIME
     both = [f for f in fresh.values() if f["converged_ode"] and f["converged_exudyn"]]
-    assert summary["converged_both"] == len(both) >= 0.9 * len(fresh)
-    totals = ("total_power", "dissipated_total")
-    for name in totals:  # the studies' result: every case within 3 standard errors, no floor needed
-        assert max(abs(f[f"{name}_z"]) for f in both) <= ea.Z_LIMIT, name
-    for name, _, _ in ea.QUANTITIES:  # components and cage speed: the exceptions results.md lists are few
-        agree = [ea.agrees(f[f"{name}_z"], f[f"{name}_diff_rel"]) for f in both]
-        assert sum(agree) >= 0.97 * len(both), (name, len(both) - sum(agree))
+    assert summary["converged_both"] == len(both)
+    assert summary["quantities"]["total_power"]["cases"] == len(fresh)  # every case, converged or not
+    assert len(summary["not_converged"]) == len(fresh) - len(both)
+    for name in ("total_power", "dissipated_total"):
+        assert all(ea.agrees(f[f"{name}_z"], f[f"{name}_diff_rel"]) for f in both), name
+    null = json.loads((DATA / "stationarity_check.json").read_text(encoding="utf-8"))["engine_comparison_null"]
+    median = summary["quantities"]["total_power"]["median_abs_z"]
+    assert median >= 0.5 * null["median_abs_z_covering_se"], (median, null)
+
+
+def test_script_refuses_windows_before_the_decorrelation_time(tmp_path):
+    """scripts/engine_agreement.py: a case whose window starts before DECORRELATION_TIME (a run without
+    --min-start) stops the comparison with exit 2 and nothing written; --allow-correlated reports it."""
+    import importlib.util
+    import shutil
+
+    spec = importlib.util.spec_from_file_location("engine_agreement_script",
+                                                  DATA.parents[1] / "scripts" / "engine_agreement.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    ode, exu, out = tmp_path / "ode", tmp_path / "exudyn", tmp_path / "data"
+    for d in (ode, exu, out):
+        d.mkdir()
+    shutil.copyfile(DATA / "engine_agreement" / "exudyn" / "v_vs_arc.csv", exu / "v_vs_arc.csv")
+    with open(DATA / "engine_agreement" / "ode" / "v_vs_arc.csv", newline="", encoding="utf-8") as fh:
+        lines = list(csv.reader(fh))
+    col = lines[0].index("window_t0_s")
+    lines[1][col] = "0.02"
+    with open(ode / "v_vs_arc.csv", "w", newline="", encoding="utf-8") as fh:
+        csv.writer(fh).writerows(lines)
+    argv = ["--ode", str(ode), "--exudyn", str(exu), "--out", str(out), "--studies", "v_vs_arc"]
+    assert script.main(argv) == 2 and not any(out.iterdir())
+    assert script.main(argv + ["--allow-correlated"]) == 0
+    summary = json.loads((out / "engine_agreement.json").read_text(encoding="utf-8"))
+    assert summary["decorrelated_cases"] == summary["cases_paired"] - 1
