@@ -110,6 +110,99 @@ def test_mser_statistic_by_hand():
         assert ss.mser_statistic(z)[d] == pytest.approx(np.sum((tail - tail.mean()) ** 2) / len(tail) ** 2)
 
 
+# -- the MSER-5 cut on series whose transient ends at a known batch ------------------------------
+WITHIN_BATCH = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])  # sums to zero: the batch means are the design
+
+
+def batch_series(z: np.ndarray, wiggle: float = 0.3) -> np.ndarray:
+    """Observations whose MSER-5 batch means are exactly z (each batch z_j + wiggle (-2 .. 2))."""
+    assert len(WITHIN_BATCH) == ss.MSER_BATCH
+    return (np.asarray(z, float)[:, None] + wiggle * WITHIN_BATCH[None, :]).ravel()
+
+
+def step_batches(k: int, m: int, level: float, transient: float, e: float) -> np.ndarray:
+    """k batch means: m transient ones at ``transient``, then ``level`` -+ e alternating."""
+    z = level + e * np.where(np.arange(k) % 2 == 0, 1.0, -1.0)
+    z[:m] = transient
+    return z
+
+
+def test_mser5_cuts_a_step_transient_at_its_last_batch():
+    """40 batch means, the first 8 at 10 and the rest 1 -+ 0.1 alternating (32 of them).
+    By hand, with n = k - d the tail length: for d >= 8 an even tail has the squared deviations
+    n e^2, so the statistic is e^2 / n; an odd one has its mean off by e / n and the statistic
+    e^2 (n^2 - 1) / n^3, larger than e^2 / 32 for every n <= 31.  For d < 8 the tail holds a batch
+    9 away from the rest, which adds more than 81 / 2 / 40^2 = 0.025 > e^2 / 32 = 3.1e-4.  So d = 8,
+    the first observation kept is 5 x 8 = 40, and 8 < 20 = k / 2: the end of the transient is seen."""
+    z = step_batches(40, 8, 1.0, 10.0, 0.1)
+    stat = ss.mser_statistic(z)
+    assert stat[8] == pytest.approx(0.1**2 / 32, rel=1e-10)
+    assert stat[9] == pytest.approx(0.1**2 * (31**2 - 1) / 31**3, rel=1e-10)
+    assert ss.mser_truncation(batch_series(z)) == (40, True)
+
+
+def test_mser5_cut_where_the_transient_ends_inside_a_batch():
+    """The transient's last observation is number 41 (of batch 8, observations 40-44): batch 8's mean
+    is off by 2/5 of the step, so it is cut too and the first observation kept is 45."""
+    y = batch_series(step_batches(40, 0, 1.0, 0.0, 0.1))
+    y[:42] += 9.0
+    assert ss.batch_means(y, ss.MSER_BATCH)[8] == pytest.approx(1.1 + 9.0 * 2 / 5, rel=1e-14)
+    assert ss.mser_truncation(y) == (45, True)
+
+
+@pytest.mark.parametrize("factor, cut", [(0.97, 7), (1.03, 8)])
+def test_mser5_keeps_a_last_transient_batch_below_its_threshold(factor, cut):
+    """Batches 0-6 at 10, batch 7 at 1 + delta, then n = 32 batches 1 -+ e.  By hand: the tail from
+    d = 7 has the mean 1 + delta / (n + 1) and the squared deviations n e^2 + delta^2 n / (n + 1),
+    so its statistic is below e^2 / n (the tail from d = 8) exactly when
+    delta^2 < e^2 (2 n + 1) (n + 1) / n^2.  Just below that delta batch 7 is kept (the cut at 35),
+    just above it the cut is at 40."""
+    n, e = 32, 0.1
+    delta = factor * e * math.sqrt((2 * n + 1) * (n + 1) / n**2)
+    z = step_batches(40, 8, 1.0, 10.0, e)
+    z[7] = 1.0 + delta
+    assert ss.mser_statistic(z)[7] == pytest.approx((n * e * e + delta**2 * n / (n + 1)) / (n + 1) ** 2, rel=1e-10)
+    assert ss.mser_truncation(batch_series(z)) == (5 * cut, True)
+
+
+def test_mser5_at_the_half_way_point_when_the_run_still_drifts():
+    """Batch means on a straight line, z_j = 0.5 j, 20 of them: a tail of n batches has the squared
+    deviations 0.25 n (n^2 - 1) / 12, so the statistic 0.25 (n^2 - 1) / (12 n) falls with every batch
+    cut; the minimiser over the searched half is its end, d = k / 2 = 10 (observation 50), and the
+    end of the transient is not seen."""
+    z = 0.5 * np.arange(20.0)
+    n = 20 - np.arange(20)
+    assert ss.mser_statistic(z) == pytest.approx(0.25 * (n * n - 1.0) / (12.0 * n), rel=1e-9, abs=1e-15)
+    assert ss.mser_truncation(batch_series(z)) == (50, False)
+    assert ss.mser_truncation(batch_series(z[:-1])) == (45, False)  # 19 batches: the half is 9
+
+
+def test_mser5_batches_of_five_and_too_short_series():
+    """Three batches (19 observations) are too few: (0, False).  A remainder of fewer than five
+    observations at the end is dropped before batching, whatever its values."""
+    assert ss.mser_truncation(np.arange(19.0)) == (0, False)
+    y = batch_series(step_batches(40, 8, 1.0, 10.0, 0.1))
+    assert ss.mser_truncation(np.concatenate([y, [1e6, -1e6, 1e6, 7.0]])) == (40, True)
+    assert ss.MSER_BATCH == 5 and len(ss.batch_means(np.arange(24.0), 5)) == 4
+
+
+def test_stable_stage_starts_at_the_later_of_the_two_cuts():
+    """300 batches (0.15 s): one series' transient ends at batch 8, the other's at batch 12 (each cut
+    exactly as in the step test above); the window starts at observation 60, t0 = 60 dt, whichever
+    of power and cage speed is the slower, and its means are those of the observations from 60 on."""
+    k = 300
+    for m_power, m_cage in ((8, 12), (12, 8)):
+        power = batch_series(step_batches(k, m_power, 500.0, 900.0, 1.0))
+        cage = batch_series(step_batches(k, m_cage, 120.0, 90.0, 0.05), wiggle=0.01)
+        assert ss.mser_truncation(power) == (5 * m_power, True)
+        assert ss.mser_truncation(cage) == (5 * m_cage, True)
+        t, acc, theta = accumulate(power, cage)
+        s = ss.analyse(t, acc, theta, tol=0.01)
+        assert s.i0 == 60 and s.t0 == pytest.approx(60 * DT, rel=1e-12)
+        assert s.converged and s.transient_end_seen
+        assert s.total_W == pytest.approx(float(np.mean(power[60:])), rel=1e-12)
+        assert s.cage_rad_s == pytest.approx(float(np.mean(cage[60:])), rel=1e-12)
+
 def test_decaying_transient_plus_ar1_noise():
     """P = 500 W + 400 W exp(-t / 20 ms) + AR(1) noise (sigma 60 W, phi 0.8), cage speed 120 rad/s
     - 30 rad/s exp(-t / 20 ms) + AR(1) noise, 0.6 s: the window starts once the transient is
