@@ -1,16 +1,22 @@
-"""Planted bugs in the statistics, the start, the thermal network, the root finder, analyses and checks.
+"""Planted bugs and the tests that catch them: the measured planted-bug score of the suite.
 
-The companion of ``scripts/mutation_score.py`` for code that does not change a dynamics run (the
-stable-stage errors, the balanced start's search, the thermal network and its coupling, the
-quasi-static start's root finder, the range analysis, the uncertainty summaries, eqs. 14-18 from
-the sensors, the input and result checks): each bug of ``MUTATIONS`` is applied in a scratch clone
-(never in the working tree), the test modules that cover its module are run without the tests added
-to catch such bugs (``NEW_TESTS``, "before") and with them ("after"), and one CSV row per bug is
-written.
+Each bug of ``MUTATIONS`` is a realistic slip in one file: the stable-stage statistics, the balanced
+start's search, the thermal network and its coupling, the quasi-static start's root finder, the
+range analysis, the uncertainty summaries, eqs. 14-18 from the sensors, the input and result checks,
+and the contact laws, pocket geometry and derived quantities that both engines share.  It is applied
+alone in a scratch clone (never in the working tree) and the test
+modules that cover its file (``TESTS``) are run; one CSV row per bug records whether a test failed and
+which (at most ``MAX_LISTED``).  The modules that compare a run with stored numbers or check a
+figure (``REGRESSION_TESTS``: the golden runs and the animation's frames) catch change, not error,
+so they are left out of that run: ``caught`` means that a test which knows the right value (a hand
+value, a closed-form limit, the other engine, a conservation law) fails.  For the shared physics
+files (``PHYSICS``) the regression modules are run as well (``caught_by_regression``) and the value
+tests are the whole rest of the suite, run with an empty numba cache of their own and stopped at
+the first failure.
 
-Usage (a developer script, a few minutes)::
+Usage (a developer script; some minutes per physics bug)::
 
-    python scripts/mutation_units.py --clone /some/scratch/dir --out docs/data/mutation_units.csv
+    python scripts/mutation_units.py --clone /some/scratch/dir --out docs/data/mutation_units.csv [--only U1 P3]
 
 The clone directory must not exist; the script creates it with ``git clone`` and its own virtual
 environment, and removes nothing else.
@@ -20,6 +26,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -29,18 +37,19 @@ from mutation_score import _apply, _sh, make_clone
 SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/thermal.py", "models/root_finding.py"
 OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
 SE, CH = "models/sensors.py", "models/checks.py"
-TESTS = {SS: "tests/test_stable_stage.py", ST: "tests/test_steady_start.py", TH: "tests/test_thermal.py",
-         RF: "tests/test_root_finding.py", OR: "tests/test_study.py", UQ: "tests/test_uncertainty.py",
-         TC: "tests/test_thermal.py", SE: "tests/test_sensors.py", CH: "tests/test_safety_inputs.py"}
-# the tests written to catch these bugs: deselected for "before" (the root finder's module is new as a whole)
-NEW_TESTS = ("tests/test_stable_stage.py::test_geyer_initial_monotone_sequence_by_hand",
-             "tests/test_stable_stage.py::test_batch_means_se_by_hand",
-             "tests/test_thermal.py::test_fin_conductance_by_hand_and_its_limits",
-             "tests/test_thermal.py::test_hertz_half_width_against_the_peak_pressure",
-             "tests/test_thermal.py::test_slowest_time_constant_of_two_nodes_by_hand",
-             "tests/test_thermal.py::test_film_temperature_weights_the_films_by_their_powers",
-             "tests/test_safety_inputs.py::test_the_documented_limits_themselves_are_accepted",
-             "tests/test_root_finding.py")
+LAWS, GEOM, DER = "contact_callbacks/laws.py", "contact_callbacks/pocket_geometry.py", "models/derived.py"
+THERMAL_TESTS = ("tests/test_thermal.py", "tests/test_thermal_by_hand.py")
+TESTS = {SS: ("tests/test_stable_stage.py",), ST: ("tests/test_steady_start.py",), TH: THERMAL_TESTS,
+         RF: ("tests/test_root_finding.py",), OR: ("tests/test_study.py",), UQ: ("tests/test_uncertainty.py",),
+         TC: THERMAL_TESTS, SE: ("tests/test_sensors.py",), CH: ("tests/test_safety_inputs.py",)}
+PHYSICS = (LAWS, GEOM, DER)  # shared by both engines: the cross-check cannot see their bugs
+# tests that compare with stored numbers or check a figure: they catch change, not error
+REGRESSION_TESTS = ("tests/test_golden.py", "tests/test_animate.py")
+MAX_LISTED = 5  # failing tests listed per bug (pytest stops after as many)
+# for the physics bugs: these modules run first (pytest collects a path given twice once), then the rest
+PHYSICS_FIRST = ("tests/test_laws.py", "tests/test_pocket_geometry.py", "tests/test_parameters.py",
+                 "tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py",
+                 "tests/test_cross_check.py")
 # (id, bug, file, old, new); every ``old`` occurs exactly once in its file
 MUTATIONS = [
     ("U1", "MSER: a minimiser at the half-way point taken as the end of the transient", SS,
@@ -111,6 +120,73 @@ MUTATIONS = [
     ("U32", "input check: the largest load itself refused", CH,
      "if op.radial_load > MAX_LOAD_N", "if op.radial_load >= MAX_LOAD_N"),
     ("U33", "input check: a recording period equal to the step refused", CH, "if rp < step:", "if rp <= step:"),
+    ("U34", "thermal capacity: the housing over the bearing's width, not its own", TH,
+     "(r_h**2 - r_od**2) * tp.housing_width\n", "(r_h**2 - r_od**2) * g.width\n"),
+    ("U35", "thermal capacity: the shaft's exposed length on one side only", TH,
+     "shaft_len = g.width + 2.0 * tp.shaft_exposed_length", "shaft_len = g.width + tp.shaft_exposed_length"),
+    ("U36", "thermal capacity: the cavity oil's volume with the cage's left in", TH,
+     "- g.n_rollers * roller_vol - cage_vol, 0.0)", "- g.n_rollers * roller_vol, 0.0)"),
+    ("U37", "thermal capacity: the brass cage with steel's specific heat", TH,
+     "d.cage_mass_kg * tp.cage_specific_heat", "d.cage_mass_kg * tp.steel_specific_heat"),
+    ("U38", "thermal capacity: the mist's air without its volume fraction", TH,
+     "+ (1.0 - oil_fraction) * lub.air_density", "+ lub.air_density"),
+    ("U39", "heat sources: the guide land's ring share to the inner ring under either guidance", TH,
+     'ring = "inner_ring" if p.guide.guidance == "inner" else "outer_ring"\n    q["cage"]',
+     'ring = "inner_ring"\n    q["cage"]'),
+    ("U40", "heat sources: the pocket's roller and cage shares swapped", TH,
+     'q["rollers"] += tp.pocket_heat_to_roller * diss["pocket"]\n    q["cage"] += (1.0 - tp.pocket_heat_to_roller)',
+     'q["rollers"] += (1.0 - tp.pocket_heat_to_roller) * diss["pocket"]\n    q["cage"] += (tp.pocket_heat_to_roller)'),
+    ("U41", "heat sources: the guide land's cage and ring shares swapped", TH,
+     'q["cage"] += tp.guide_heat_to_cage * diss["cage_guide"]\n    q[ring] += (1.0 - tp.guide_heat_to_cage)',
+     'q["cage"] += (1.0 - tp.guide_heat_to_cage) * diss["cage_guide"]\n    q[ring] += (tp.guide_heat_to_cage)'),
+    ("U42", "heat sources: the outer raceway's partition with the inner ring's surface speed", TH,
+     'f_out = blok_partition(e_s, v["outer_ring"]', 'f_out = blok_partition(e_s, v["inner_ring"]'),
+    ("U43", "heat sources: the rollers' effusivity with the rings' density", TH,
+     "e_r = math.sqrt(tp.steel_conductivity * p.materials.rollers.density",
+     "e_r = math.sqrt(tp.steel_conductivity * p.materials.rings.density"),
+    ("U44", "heat sources: the roller's surface speed absolute, not relative to the cage", TH,
+     '"roller": abs(st.roller_spin_rad_s - wc) * geo.r_roller', '"roller": abs(st.roller_spin_rad_s) * geo.r_roller'),
+    ("U45", "MSER: the cut one batch late", SS, "return d * batch, d < half", "return (d + 1) * batch, d < half"),
+    ("U46", "MSER: the half-way point left out of the search", SS,
+     "stat = mser_statistic(z)[:half + 1]", "stat = mser_statistic(z)[:half]"),
+    ("U47", "MSER: the squared deviations over k - d, not (k - d)^2", SS,
+     "    return ss / (m * m)", "    return ss / m"),
+    ("U48", "stable stage: the window from the earlier of the two cuts", SS,
+     "i0 = max(d_p, d_c)", "i0 = min(d_p, d_c)"),
+    ("U49", "batch means: a remainder dropped at the start, not the end", SS,
+     "return y[:k * size].reshape(k, size)", "return y[len(y) - k * size:].reshape(k, size)"),
+    ("P1", "Martin's load with 4.9 for 2.45 (the coefficient of U = (u1 + u2)/2 with the sum)", LAWS,
+     "MARTIN_COEFFICIENT = 2.45", "MARTIN_COEFFICIENT = 4.9"),
+    ("P2", "Couette shear with sqrt(R/h) for sqrt(2R/h)", LAWS,
+     "u_slide * np.sqrt(2.0 * radius / gap)", "u_slide * np.sqrt(radius / gap)"),
+    ("P3", "EHL traction without its high-slip constant D", LAWS,
+     "return ((a + b * au) * np.exp(-c * au) + d) *", "return ((a + b * au) * np.exp(-c * au)) *"),
+    ("P4", "regularised sign u / (|u| + v) for u / sqrt(u^2 + v^2)", LAWS,
+     "return u / np.sqrt(u * u + v_reg * v_reg)", "return u / (np.abs(u) + v_reg)"),
+    ("P5", "short-bearing tangential force with (1 - eps^2)^2 for (1 - eps^2)^(3/2)", LAWS,
+     "(np.pi * eps * omega_eff / (2.0 * one**1.5)", "(np.pi * eps * omega_eff / (2.0 * one**2)"),
+    ("P6", "Petroff torque without its eccentricity factor", LAWS,
+     "omega_rel / (clearance * np.sqrt(1.0 - eps * eps))", "omega_rel / clearance"),
+    ("P7", "Hertz damping C delta' without delta^n", LAWS,
+     "damping * dn * delta_dot, 0.0)\n", "damping * delta_dot, 0.0)\n"),
+    ("P8", "V pocket: the inner walls' normals with beta measured from the radial axis", GEOM,
+     "return ((sa, ca), (sb, -cb), (-sa, ca), (-sb, -cb))", "return ((sa, ca), (cb, -sb), (-sa, ca), (-cb, -sb))"),
+    ("P9", "arc film: the gap slope with 1 - e cos D / rho", GEOM,
+     "slope = ecc * sd * (1.0 + ecc * cd / rho)", "slope = ecc * sd * (1.0 - ecc * cd / rho)"),
+    ("P10", "arc film: the conformal Couette shear without its 1/pi", LAWS,
+     "return coefficient / np.pi * viscosity * length * u_slide * integral",
+     "return coefficient * viscosity * length * u_slide * integral"),
+    ("P11", "E* with (1 - nu) for (1 - nu^2)", DER,
+     "return 1.0 / ((1.0 - a.poisson_ratio**2) / a.youngs_modulus",
+     "return 1.0 / ((1.0 - a.poisson_ratio) / a.youngs_modulus"),
+    ("P12", "line-contact stiffness with l^(4/5) for l^(8/9)", DER,
+     "e_star * length ** (8.0 / 9.0)", "e_star * length ** 0.8"),
+    ("P13", "guide land diameter with the radial clearance once, not on both sides", DER,
+     "d_land = g.cage_inner_diameter - 2.0 * gd.clearance", "d_land = g.cage_inner_diameter - gd.clearance"),
+    ("P14", "cage mass with the pockets (D x t x l) without their clearance", DER,
+     "pocket_volume = (D + 2.0 * p.pocket.clearance) * t * g.roller_length", "pocket_volume = D * t * g.roller_length"),
+    ("P15", "epicyclic cage speed with (1 + D/d_m)", DER,
+     "w_c = 0.5 * w_i * (1.0 - D / dm)", "w_c = 0.5 * w_i * (1.0 + D / dm)"),
 ]
 
 
@@ -119,35 +195,63 @@ def _caught(r: subprocess.CompletedProcess) -> bool:
     return r.returncode not in (0, 5)
 
 
+def _failing(r: subprocess.CompletedProcess) -> list[str]:
+    return sorted({ln.split(" ")[1].split("[")[0] for ln in r.stdout.splitlines() if ln.startswith("FAILED ")})
+
+
+def _fresh_numba_env(cache: Path) -> dict[str, str]:
+    """An empty numba cache of its own (the compiled kernels of the unchanged code stay where they are)."""
+    shutil.rmtree(cache, ignore_errors=True)
+    cache.mkdir(parents=True)
+    return dict(os.environ, NUMBA_CACHE_DIR=str(cache))
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--clone", type=Path, required=True, help="scratch directory to create (must not exist)")
     ap.add_argument("--out", type=Path, required=True, help="CSV file to write")
+    ap.add_argument("--only", nargs="*", help="bug ids to plant (default: all)")
     a = ap.parse_args(argv)
     if a.clone.exists():
         print(f"--clone {a.clone} exists; give a new directory", file=sys.stderr)
         return 2
+    known = [m[0] for m in MUTATIONS]
+    if a.only and not set(a.only) <= set(known):
+        print(f"--only: unknown ids {sorted(set(a.only) - set(known))}", file=sys.stderr)
+        return 2
+    if a.out.exists() and not a.out.is_file():
+        print(f"--out {a.out} is not a file", file=sys.stderr)
+        return 2
     py = make_clone(a.clone)
     pytest = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
-    deselect = [f"--deselect={t}" for t in NEW_TESTS]
+    skip_regression = [f"--ignore={t}" for t in REGRESSION_TESTS]
     rows = []
     for mid, desc, path, old, new in MUTATIONS:
+        if a.only and mid not in a.only:
+            continue
         _sh(["git", "checkout", "-q", "--", "."], a.clone)
         _apply(a.clone, [(path, old, new)])
-        before = _sh([*pytest, "-x", *deselect, TESTS[path]], a.clone)
-        after = _sh([*pytest, TESTS[path]], a.clone)
-        failing = sorted({ln.split(" ")[1].split("[")[0] for ln in after.stdout.splitlines()
-                          if ln.startswith("FAILED ")})
-        rows.append({"id": mid, "module": path, "bug": desc, "caught_before": _caught(before),
-                     "caught_after": _caught(after), "tests_failing": "; ".join(failing)})
-        print(mid, "before:", "caught" if rows[-1]["caught_before"] else "not caught",
-              "after:", "caught" if rows[-1]["caught_after"] else "not caught", flush=True)
+        if path in PHYSICS:  # the whole suite but the regression modules, the fast physics modules first
+            env = _fresh_numba_env(a.clone / ".numba_cache_mutant")
+            value = _sh([*pytest, "-x", *skip_regression, *PHYSICS_FIRST, "tests"], a.clone, env)
+            regression = _sh([*pytest, "-x", *REGRESSION_TESTS], a.clone, env)
+        else:
+            value = _sh([*pytest, f"--maxfail={MAX_LISTED}", *skip_regression, *TESTS[path]], a.clone)
+            regression = None
+        rows.append({"id": mid, "module": path, "bug": desc, "caught": _caught(value),
+                     "caught_by_regression": "" if regression is None else _caught(regression),
+                     "tests_failing": "; ".join(_failing(value))})
+        print(mid, "caught" if rows[-1]["caught"] else "not caught",
+              "" if regression is None else f"(regression tests: {'caught' if _caught(regression) else 'not caught'})",
+              flush=True)
     _sh(["git", "checkout", "-q", "--", "."], a.clone)
     a.out.parent.mkdir(parents=True, exist_ok=True)
-    with a.out.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+    tmp = a.out.with_name(a.out.name + ".tmp")
+    with tmp.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["id", "module", "bug", "caught", "caught_by_regression", "tests_failing"])
         w.writeheader()
         w.writerows(rows)
+    tmp.replace(a.out)
     print(f"written {a.out}")
     return 0
 
