@@ -24,6 +24,7 @@ import os
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tempfile
 from pathlib import Path
 
@@ -124,10 +125,17 @@ json.dump(out, open(sys.argv[1], "w"))
 
 def make_clone(clone: Path) -> str:
     """Clone this repository's committed state into the new folder ``clone`` with a virtual environment of
-    its own (the system's packages, this package installed editable from the clone); returns its python."""
+    its own (the packages of the environment running this script, this package installed editable from
+    the clone); returns its python."""
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
     subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(clone / ".venv")], check=True)
     py = str(clone / ".venv" / "bin" / "python")
+    # the running environment's packages as plain path entries (its own .pth files, among them this
+    # package's editable install from the working tree, are not read from there)
+    own = subprocess.run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], check=True,
+                         capture_output=True, text=True).stdout.strip()
+    parent = dict.fromkeys(sysconfig.get_paths()[k] for k in ("purelib", "platlib"))
+    Path(own, "running_environment.pth").write_text("".join(f"{p}\n" for p in parent))
     subprocess.run([py, "-m", "pip", "install", "-q", "--no-deps", "-e", str(clone)], check=True)
     return py
 
