@@ -3,11 +3,11 @@
 For each planted bug (``MUTATIONS``) in a scratch clone of this repository (never in the
 working tree): apply the bug, clear numba's cache (fresh ``NUMBA_CACHE_DIR``, no
 ``__pycache__``), verify that the bug changes a result (a 0.5 ms run of 8 rollers at 900 N in
-both engines, compared with the same run without the bug), run the suite without the physics
-test modules ``NEW_TESTS`` ("before") and those modules ("after" = caught by either), each
-with ``pytest -q``; the suite as it was with ``-x``.  Writes one CSV row per bug.
+both engines, compared with the same run without the bug), run the suite without the hand-value
+modules ``HAND_VALUE_MODULES`` (``pytest -x -q``: the rest of the suite) and those modules
+(``pytest -q``; "caught" = caught by either).  Writes one CSV row per bug.
 
-Usage (a developer script; about 10 minutes per bug that the old suite does not catch)::
+Usage (a developer script; about 10 minutes per bug that the rest of the suite does not catch)::
 
     python scripts/mutation_score.py --clone /some/scratch/dir --out docs/data/mutation_score.csv [--only M1 M6]
 
@@ -29,7 +29,8 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-NEW_TESTS = ("tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py")
+HAND_VALUE_MODULES = ("tests/test_power_by_hand.py", "tests/test_static_limits.py",
+                      "tests/test_dissipation_and_damping.py")
 KER = "contact_callbacks/bearing_forces.py"
 ODE = "models/ode_model.py"
 RES = "models/results.py"
@@ -187,7 +188,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     py = make_clone(a.clone)
     scratch = Path(tempfile.mkdtemp(prefix="mutation_score_", dir=a.clone))
-    ignore = [f"--ignore={t}" for t in NEW_TESTS]  # "before" runs the suite without these modules
+    ignore = [f"--ignore={t}" for t in HAND_VALUE_MODULES]  # the rest of the suite
     base = _probe(a.clone, py, scratch, "base")
     rows = []
     for mid, cls, desc, edits in MUTATIONS:
@@ -203,16 +204,21 @@ def main(argv: list[str] | None = None) -> int:
         key = max(base, key=lambda k: abs(pr.get(k, base[k]) - base[k]) / max(abs(base[k]), 1e-30)) if pr else ""
         rel = abs(pr[key] - base[key]) / max(abs(base[key]), 1e-30) if pr else float("nan")
         env = _fresh_env(scratch, mid + "_suite")
-        old = _sh([py, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *ignore, "tests"], a.clone, env)
-        new = _sh([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", *NEW_TESTS], a.clone, env)
-        failed_new = sorted({ln.split("::")[0].rsplit("/", 1)[-1] + "::" + ln.split("::")[1].split("[")[0]
-                             for ln in new.stdout.splitlines() if ln.startswith("FAILED ")})
+        rest = _sh([py, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *ignore, "tests"], a.clone, env)
+        hand = _sh([py, "-m", "pytest", "-q", "-p", "no:cacheprovider", *HAND_VALUE_MODULES], a.clone, env)
+
+        def failing(r: subprocess.CompletedProcess) -> list[str]:
+            return sorted({ln.split("::")[0].rsplit("/", 1)[-1] + "::" + ln.split("::")[1].split("[")[0]
+                           for ln in r.stdout.splitlines() if ln.startswith("FAILED ")})
+
         rows.append({"id": mid, "class": cls, "bug": desc, "largest_change": key,
-                     "before": base.get(key, ""), "after": pr.get(key, ""), "relative_change": rel,
-                     "caught_before": bool(old.returncode), "caught_after": bool(old.returncode or new.returncode),
-                     "new_tests_failing": "; ".join(failed_new)})
-        print(mid, "before:", "caught" if old.returncode else "not caught",
-              "after:", "caught" if rows[-1]["caught_after"] else "not caught", flush=True)
+                     "value": base.get(key, ""), "value_with_bug": pr.get(key, ""), "relative_change": rel,
+                     "caught_without_hand_modules": bool(rest.returncode),
+                     "caught": bool(rest.returncode or hand.returncode),
+                     "first_failure_without_hand_modules": "; ".join(failing(rest)),
+                     "hand_module_tests_failing": "; ".join(failing(hand))})
+        print(mid, "rest of the suite:", "caught" if rest.returncode else "not caught",
+              "whole suite:", "caught" if rows[-1]["caught"] else "not caught", flush=True)
     _sh(["git", "checkout", "-q", "--", "."], a.clone)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     with a.out.open("w", newline="") as f:

@@ -38,11 +38,12 @@ SS, ST, TH, RF = "models/stable_stage.py", "models/steady_start.py", "models/the
 OR, UQ, TC = "models/orthogonal.py", "models/uncertainty.py", "models/thermal_coupling.py"
 SE, CH = "models/sensors.py", "models/checks.py"
 LAWS, GEOM, DER = "contact_callbacks/laws.py", "contact_callbacks/pocket_geometry.py", "models/derived.py"
+KER, ODE = "contact_callbacks/bearing_forces.py", "models/ode_model.py"
 THERMAL_TESTS = ("tests/test_thermal.py", "tests/test_thermal_by_hand.py")
 TESTS = {SS: ("tests/test_stable_stage.py",), ST: ("tests/test_steady_start.py",), TH: THERMAL_TESTS,
          RF: ("tests/test_root_finding.py",), OR: ("tests/test_study.py",), UQ: ("tests/test_uncertainty.py",),
          TC: THERMAL_TESTS, SE: ("tests/test_sensors.py",), CH: ("tests/test_safety_inputs.py",)}
-PHYSICS = (LAWS, GEOM, DER)  # shared by both engines: the cross-check cannot see their bugs
+PHYSICS = (LAWS, GEOM, DER, KER)  # shared by both engines, or (KER) changed in both: the cross-check cannot see it
 # tests that compare with stored numbers or check a figure: they catch change, not error
 REGRESSION_TESTS = ("tests/test_golden.py", "tests/test_animate.py")
 MAX_LISTED = 5  # failing tests listed per bug (pytest stops after as many)
@@ -50,7 +51,8 @@ MAX_LISTED = 5  # failing tests listed per bug (pytest stops after as many)
 PHYSICS_FIRST = ("tests/test_laws.py", "tests/test_pocket_geometry.py", "tests/test_parameters.py",
                  "tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py",
                  "tests/test_cross_check.py")
-# (id, bug, file, old, new); every ``old`` occurs exactly once in its file
+# (id, bug, file, old, new), or (id, bug, file, [(file, old, new), ...]) for a bug made the same way in
+# several files (the first file names it); every ``old`` occurs exactly once in its file
 MUTATIONS = [
     ("U1", "MSER: a minimiser at the half-way point taken as the end of the transient", SS,
      "return d * batch, d < half", "return d * batch, d <= half"),
@@ -187,7 +189,19 @@ MUTATIONS = [
      "pocket_volume = (D + 2.0 * p.pocket.clearance) * t * g.roller_length", "pocket_volume = D * t * g.roller_length"),
     ("P15", "epicyclic cage speed with (1 + D/d_m)", DER,
      "w_c = 0.5 * w_i * (1.0 - D / dm)", "w_c = 0.5 * w_i * (1.0 + D / dm)"),
+    ("P16", "pocket film entrained by the sliding speed, not the surfaces' sum, in both engines", KER, [
+        (KER, "u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty",
+              "u_sum = (vrx - vwx) * tx + (vry - vwy) * ty"),
+        (ODE, "u_sum = dw * r - rel_t  # both", "u_sum = dw * r + rel_t  # both")]),
+    ("P17", "guide land film without the whirl rate (W = mean speed of journal and bush), in both engines", KER, [
+        (KER, "omega_eff = 0.5 * (wj + wb) - whirl", "omega_eff = 0.5 * (wj + wb)"),
+        (ODE, "0.5 * (wj + wb) - whirl, par[Q_ETA]", "0.5 * (wj + wb), par[Q_ETA]")]),
 ]
+
+
+def _edits(entry: tuple) -> list[tuple[str, str, str]]:
+    """The (file, old, new) edits of one MUTATIONS entry."""
+    return entry[3] if len(entry) == 4 else [(entry[2], entry[3], entry[4])]
 
 
 def _caught(r: subprocess.CompletedProcess) -> bool:
@@ -226,11 +240,12 @@ def main(argv: list[str] | None = None) -> int:
     pytest = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
     skip_regression = [f"--ignore={t}" for t in REGRESSION_TESTS]
     rows = []
-    for mid, desc, path, old, new in MUTATIONS:
+    for entry in MUTATIONS:
+        mid, desc, path = entry[:3]
         if a.only and mid not in a.only:
             continue
         _sh(["git", "checkout", "-q", "--", "."], a.clone)
-        _apply(a.clone, [(path, old, new)])
+        _apply(a.clone, _edits(entry))
         if path in PHYSICS:  # the whole suite but the regression modules, the fast physics modules first
             env = _fresh_numba_env(a.clone / ".numba_cache_mutant")
             value = _sh([*pytest, "-x", *skip_regression, *PHYSICS_FIRST, "tests"], a.clone, env)

@@ -55,20 +55,40 @@ def test_licence_citation_changelog():
     assert f"## {meta['version']}" in (ROOT / "CHANGELOG.md").read_text()
 
 
-def test_second_mutation_round_page_matches_its_csv():
-    """docs/test_quality.md's second-round table and score are those of docs/data/mutation_units.csv."""
+def _caught_word(v: str) -> str:
+    return {"True": "caught", "False": "**not caught**", "": "—"}[v]
+
+
+def test_planted_bug_page_matches_its_csv():
+    """docs/test_quality.md's planted-bug table and scores are those of docs/data/mutation_units.csv."""
     import csv
 
     rows = list(csv.DictReader((ROOT / "docs" / "data" / "mutation_units.csv").open(encoding="utf-8")))
     page = (ROOT / "docs" / "test_quality.md").read_text(encoding="utf-8")
-
-    def word(v: str) -> str:
-        return "caught" if v == "True" else "**not caught**"
-
     for r in rows:
-        line = (f"| {r['id']} | `{r['module'].split('/')[-1]}` | {r['bug']} | {word(r['caught_before'])} | "
-                f"{word(r['caught_after'])} |")
+        line = (f"| {r['id']} | `{r['module'].split('/')[-1]}` | {r['bug']} | {_caught_word(r['caught'])} | "
+                f"{_caught_word(r['caught_by_regression'])} |")
         assert line in page, line
-    before = sum(r["caught_before"] == "True" for r in rows)
-    after = sum(r["caught_after"] == "True" for r in rows)
-    assert f"**before {before}/{len(rows)}, after {after}/{len(rows)}**" in page
+    caught = sum(r["caught"] == "True" for r in rows)
+    assert f"**{caught}/{len(rows)} caught by a value test**" in page
+    physics = [r for r in rows if r["caught_by_regression"] != ""]
+    by_regression = sum(r["caught_by_regression"] == "True" for r in physics)
+    assert f"the golden and figure tests catch {by_regression} of the {len(physics)}" in page
+
+
+def test_physics_mutation_page_matches_its_csv():
+    """docs/test_quality.md's table of physics bugs and its score are those of docs/data/mutation_score.csv."""
+    import csv
+
+    rows = list(csv.DictReader((ROOT / "docs" / "data" / "mutation_score.csv").open(encoding="utf-8")))
+    page = (ROOT / "docs" / "test_quality.md").read_text(encoding="utf-8")
+    for r in rows:
+        start = f"| {r['id']} | {r['class']} | {r['bug'].replace('|', chr(92) + '|')} | `{r['largest_change']}` "
+        line = next((ln for ln in page.splitlines() if ln.startswith(start)), None)
+        assert line is not None, start
+        n_failing = len([t for t in r["hand_module_tests_failing"].split("; ") if t])
+        assert line.endswith(f"| {_caught_word(r['caught_without_hand_modules'])} | {_caught_word(r['caught'])} | "
+                             f"{n_failing} |"), line
+    rest = sum(r["caught_without_hand_modules"] == "True" for r in rows)
+    whole = sum(r["caught"] == "True" for r in rows)
+    assert f"**rest of the suite {rest}/{len(rows)}, whole suite {whole}/{len(rows)}**" in page
