@@ -212,3 +212,88 @@ def test_the_hand_churning_is_the_drag_law_per_roller(run):
     np.testing.assert_allclose(rec[:, :, bf.R_F_DRAG], k * h["speed"] ** 2, rtol=1e-6)
     np.testing.assert_allclose(rec[:, :, bf.R_P_DRAG], k * h["speed"] ** 3, rtol=1e-6)
     assert math.isclose(np.min(h["speed"]), np.max(h["speed"]), rel_tol=0.2)  # all orbiting at ~0.9 epicyclic
+
+
+def test_guide_land_film_from_the_node_kinematics(run):
+    """The land film's forces (eq. 8 corrected, docs/model.md §5) at every sample with their inputs
+    formed here from the nodes of inner ring (journal, the land) and cage (bush): eccentricity
+    e = x_ring - x_cage, eps = |e| / c (capped where the asperity threshold begins, 1 - delta_cg / c),
+    eps' = e . e' / (|e| c), the whirl rate of the line of centres (e x e') / |e|^2 and the film's
+    speed W = (omega_ring + omega_cage) / 2 - whirl; c the guide clearance, R = D_b / 2 the land
+    radius (cage bore less twice the clearance), L the land width, two lands; Ocvirk's closed form
+    k [2 eps^2 |W| / (1 - eps^2)^2 + pi (1 + 2 eps^2) eps' / (2 (1 - eps^2)^(5/2))] and
+    k [pi eps W / (2 (1 - eps^2)^(3/2)) + 2 eps eps' sgn(W) / (1 - eps^2)^2], k = eta R L^3 / c^2."""
+    kind, p, model, arr = run
+    g, gd, lub = p.geometry, p.guide, p.lubricant
+    assert gd.guidance == "inner"
+    n = len(arr["t"])
+    q = arr["q"].reshape(n, Z + 2, 3).astype(float)
+    v = arr["qd"].reshape(n, Z + 2, 3).astype(float)
+    e = q[:, 0, :2] - q[:, Z + 1, :2]
+    de = v[:, 0, :2] - v[:, Z + 1, :2]
+    en = np.hypot(e[:, 0], e[:, 1])
+    c = gd.clearance
+    eps = np.minimum(en / c, 1.0 - gd.film_threshold / c)
+    eps_dot = np.sum(e * de, axis=1) / (en * c)
+    whirl = (e[:, 0] * de[:, 1] - e[:, 1] * de[:, 0]) / en**2
+    w = 0.5 * (v[:, 0, 2] + v[:, Z + 1, 2]) - whirl
+    eta = lub.viscosity * math.exp(-lub.temperature_viscosity * (lub.temperature_C - lub.reference_temperature_C))
+    k = eta * 0.5 * (g.cage_inner_diameter - 2.0 * c) * gd.land_width**3 / c**2 * gd.n_lands
+    one = 1.0 - eps * eps
+    f_r = k * (2 * eps**2 * np.abs(w) / one**2 + math.pi * (1 + 2 * eps**2) * eps_dot / (2 * one**2.5))
+    f_t = k * (math.pi * eps * w / (2 * one**1.5) + 2 * eps * eps_dot * np.sign(w) / one**2)
+    assert np.max(np.abs(whirl)) > 0.1 * np.max(np.abs(0.5 * (v[:, 0, 2] + v[:, Z + 1, 2])))  # the whirl counts
+    assert np.max(f_r) > 1.0
+    for col, hand in ((bf.G_GUIDE_FR, f_r), (bf.G_GUIDE_FT, f_t)):
+        np.testing.assert_allclose(arr["grec"][:, col], hand, rtol=1e-5, atol=1e-6 * np.max(np.abs(hand)))
+
+
+def test_pocket_film_load_from_the_node_kinematics(run):
+    """Every open V-pocket wall (gap above the film threshold, no asperity load) at every sample
+    carries Martin's film load W = 4.9 eta U r l / h with U = (u_1 + u_2) / 2 the mean of the two
+    surfaces' speeds relative to the contact point (docs/model.md §4), formed here from the nodes:
+    pocket j's frame e_r = (cos, sin)(theta_c + 2 pi j / Z), e_t = e_z x e_r, its centre on the pitch
+    circle, the roller offset s, the wall normal n = n_t e_t + n_r e_r of walls a-d (inclined at alpha
+    and beta), gap sigma - s . n, tangent t = e_z x n, contact point x + r n moving with the roller
+    centre and turning with the cage; u_1 = (omega - omega_c) r, u_2 = the cage's material point
+    relative to it.  The recorded sliding speed is the roller's material point relative to the
+    cage's, u_1 - u_2."""
+    kind, p, model, arr = run
+    g, pk, lub = p.geometry, p.pocket, p.lubricant
+    assert pk.shape == "v"
+    n = len(arr["t"])
+    q = arr["q"].reshape(n, Z + 2, 3).astype(float)
+    v = arr["qd"].reshape(n, Z + 2, 3).astype(float)
+    rec = arr["rec"].astype(float)
+    r, rm, sigma = 0.5 * g.roller_diameter, 0.25 * (g.bore_diameter + g.outside_diameter), pk.clearance
+    eta = lub.viscosity * math.exp(-lub.temperature_viscosity * (lub.temperature_C - lub.reference_temperature_C))
+    a, b = math.radians(pk.alpha_deg), math.radians(pk.beta_deg)
+    normals = ((math.sin(a), math.cos(a)), (math.sin(b), -math.cos(b)), (-math.sin(a), math.cos(a)),
+               (-math.sin(b), -math.cos(b)))
+    xc, vc, wc = q[:, Z + 1, :2], v[:, Z + 1, :2], v[:, Z + 1, 2]
+    checked, u_scale = 0, 0.0
+    for j in range(Z):
+        ang = q[:, Z + 1, 2] + 2.0 * math.pi * j / Z
+        er = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+        et = np.stack([-er[:, 1], er[:, 0]], axis=1)
+        x, vr, w = q[:, j + 1, :2], v[:, j + 1, :2], v[:, j + 1, 2]
+        s = x - (xc + rm * er)
+        s_t, s_r = np.sum(s * et, axis=1), np.sum(s * er, axis=1)
+        for iw, (n_t, n_r) in enumerate(normals):
+            gap = sigma - (s_t * n_t + s_r * n_r)
+            nv = n_t * et + n_r * er
+            t = np.stack([-nv[:, 1], nv[:, 0]], axis=1)
+            cp = x + r * nv
+            arm = cp - xc
+            v_cage = vc + wc[:, None] * np.stack([-arm[:, 1], arm[:, 0]], axis=1)
+            v_cp = vr + wc[:, None] * r * t
+            u1 = (w - wc) * r
+            u2 = np.sum((v_cage - v_cp) * t, axis=1)
+            np.testing.assert_allclose(rec[:, j, bf.R_U_WALL + iw], u1 - u2, rtol=1e-5,
+                                       atol=1e-6 * np.max(np.abs(u1 - u2)))
+            film = gap > pk.film_threshold
+            load = 4.9 * eta * 0.5 * np.abs(u1 + u2) * r * g.roller_length / gap
+            np.testing.assert_allclose(rec[film, j, bf.R_FN_WALL + iw], load[film], rtol=1e-5)
+            checked += int(np.sum(film))
+            u_scale = max(u_scale, float(np.max(np.abs(u1 + u2))))
+    assert checked > 0.5 * 4 * Z * n and u_scale > 1.0  # most walls are open, and entrained
