@@ -11,8 +11,8 @@ figure (``REGRESSION_TESTS``: the golden runs and the animation's frames) catch 
 so they are left out of that run: ``caught`` means that a test which knows the right value (a hand
 value, a closed-form limit, the other engine, a conservation law) fails.  For the shared physics
 files (``PHYSICS``) the regression modules are run as well (``caught_by_regression``) and the value
-tests are the whole rest of the suite, run with an empty numba cache of their own and stopped at
-the first failure.
+tests are the whole rest of the suite (but ``ENVIRONMENT_TESTS``), run with an empty numba cache of
+their own and stopped at the first failure.
 
 Usage (a developer script; some minutes per physics bug)::
 
@@ -47,7 +47,11 @@ PHYSICS = (LAWS, GEOM, DER, KER)  # shared by both engines, or (KER) changed in 
 # tests that compare with stored numbers or check a figure: they catch change, not error
 REGRESSION_TESTS = ("tests/test_golden.py", "tests/test_animate.py")
 MAX_LISTED = 5  # failing tests listed per bug (pytest stops after as many)
-# for the physics bugs: these modules run first (pytest collects a path given twice once), then the rest
+# they build the site, execute the notebooks and install the package: they need the data files of a whole
+# environment (nbconvert's templates, the Jupyter kernel), which the scratch clone's does not have, and
+# check no physics value
+ENVIRONMENT_TESTS = ("tests/test_docs_site.py", "tests/test_notebooks.py", "tests/test_fresh_install.py")
+# for the physics bugs: these modules run first, then the others in alphabetical order
 PHYSICS_FIRST = ("tests/test_laws.py", "tests/test_pocket_geometry.py", "tests/test_parameters.py",
                  "tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py",
                  "tests/test_cross_check.py")
@@ -192,7 +196,8 @@ MUTATIONS = [
     ("P16", "pocket film entrained by the sliding speed, not the surfaces' sum, in both engines", KER, [
         (KER, "u_sum = (vrx - vpx + vwx - vpx) * tx + (vry - vpy + vwy - vpy) * ty",
               "u_sum = (vrx - vwx) * tx + (vry - vwy) * ty"),
-        (ODE, "u_sum = dw * r - rel_t  # both", "u_sum = dw * r + rel_t  # both")]),
+        (ODE, "u_sum = dw * r - rel_t  # both", "u_sum = dw * r + rel_t  # both"),
+        (ODE, "u_sum = (wr - wc) * r - rel_t  # both", "u_sum = (wr - wc) * r + rel_t  # both")]),
     ("P17", "guide land film without the whirl rate (W = mean speed of journal and bush), in both engines", KER, [
         (KER, "omega_eff = 0.5 * (wj + wb) - whirl", "omega_eff = 0.5 * (wj + wb)"),
         (ODE, "0.5 * (wj + wb) - whirl, par[Q_ETA]", "0.5 * (wj + wb), par[Q_ETA]")]),
@@ -211,6 +216,13 @@ def _caught(r: subprocess.CompletedProcess) -> bool:
 
 def _failing(r: subprocess.CompletedProcess) -> list[str]:
     return sorted({ln.split(" ")[1].split("[")[0] for ln in r.stdout.splitlines() if ln.startswith("FAILED ")})
+
+
+def _physics_value_tests(clone: Path) -> list[str]:
+    """The test modules a physics bug runs against, in order: PHYSICS_FIRST, then the rest."""
+    left_out = set(PHYSICS_FIRST) | set(REGRESSION_TESTS) | set(ENVIRONMENT_TESTS)
+    rest = sorted(f"tests/{f.name}" for f in (clone / "tests").glob("test_*.py"))
+    return [*PHYSICS_FIRST, *(f for f in rest if f not in left_out)]
 
 
 def _fresh_numba_env(cache: Path) -> dict[str, str]:
@@ -238,7 +250,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     py = make_clone(a.clone)
     pytest = [py, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
-    skip_regression = [f"--ignore={t}" for t in REGRESSION_TESTS]
+    skip_regression = [f"--ignore={t}" for t in REGRESSION_TESTS]  # for the unit modules
     rows = []
     for entry in MUTATIONS:
         mid, desc, path = entry[:3]
@@ -248,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
         _apply(a.clone, _edits(entry))
         if path in PHYSICS:  # the whole suite but the regression modules, the fast physics modules first
             env = _fresh_numba_env(a.clone / ".numba_cache_mutant")
-            value = _sh([*pytest, "-x", *skip_regression, *PHYSICS_FIRST, "tests"], a.clone, env)
+            value = _sh([*pytest, "-x", *_physics_value_tests(a.clone)], a.clone, env)
             regression = _sh([*pytest, "-x", *REGRESSION_TESTS], a.clone, env)
         else:
             value = _sh([*pytest, f"--maxfail={MAX_LISTED}", *skip_regression, *TESTS[path]], a.clone)

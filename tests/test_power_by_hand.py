@@ -248,30 +248,24 @@ def test_guide_land_film_from_the_node_kinematics(run):
         np.testing.assert_allclose(arr["grec"][:, col], hand, rtol=1e-5, atol=1e-6 * np.max(np.abs(hand)))
 
 
-def test_pocket_film_load_from_the_node_kinematics(run):
-    """Every open V-pocket wall (gap above the film threshold, no asperity load) at every sample
-    carries Martin's film load W = 4.9 eta U r l / h with U = (u_1 + u_2) / 2 the mean of the two
-    surfaces' speeds relative to the contact point (docs/model.md §4), formed here from the nodes:
+def _pocket_films(p: BearingParams, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gap, sliding speed and Martin's film load of every V-pocket wall (samples, rollers, walls a-d)
+    formed from the node positions q and velocities v (samples, nodes, 3), docs/model.md §3-§4:
     pocket j's frame e_r = (cos, sin)(theta_c + 2 pi j / Z), e_t = e_z x e_r, its centre on the pitch
-    circle, the roller offset s, the wall normal n = n_t e_t + n_r e_r of walls a-d (inclined at alpha
-    and beta), gap sigma - s . n, tangent t = e_z x n, contact point x + r n moving with the roller
-    centre and turning with the cage; u_1 = (omega - omega_c) r, u_2 = the cage's material point
-    relative to it.  The recorded sliding speed is the roller's material point relative to the
-    cage's, u_1 - u_2."""
-    kind, p, model, arr = run
+    circle, the roller offset s, the wall normal n = n_t e_t + n_r e_r (walls inclined at alpha and
+    beta), gap sigma - s . n, tangent t = e_z x n, the contact point x + r n moving with the roller
+    centre and turning with the cage; the surfaces' speeds relative to it u_1 = (omega - omega_c) r
+    (roller) and u_2 (the cage's material point); sliding u_1 - u_2, load
+    W = 4.9 eta U r l / h with U = (u_1 + u_2) / 2 (Martin), h the gap."""
     g, pk, lub = p.geometry, p.pocket, p.lubricant
-    assert pk.shape == "v"
-    n = len(arr["t"])
-    q = arr["q"].reshape(n, Z + 2, 3).astype(float)
-    v = arr["qd"].reshape(n, Z + 2, 3).astype(float)
-    rec = arr["rec"].astype(float)
     r, rm, sigma = 0.5 * g.roller_diameter, 0.25 * (g.bore_diameter + g.outside_diameter), pk.clearance
     eta = lub.viscosity * math.exp(-lub.temperature_viscosity * (lub.temperature_C - lub.reference_temperature_C))
     a, b = math.radians(pk.alpha_deg), math.radians(pk.beta_deg)
     normals = ((math.sin(a), math.cos(a)), (math.sin(b), -math.cos(b)), (-math.sin(a), math.cos(a)),
                (-math.sin(b), -math.cos(b)))
+    n = q.shape[0]
+    gaps, slide, load = (np.empty((n, Z, 4)) for _ in range(3))
     xc, vc, wc = q[:, Z + 1, :2], v[:, Z + 1, :2], v[:, Z + 1, 2]
-    checked, u_scale = 0, 0.0
     for j in range(Z):
         ang = q[:, Z + 1, 2] + 2.0 * math.pi * j / Z
         er = np.stack([np.cos(ang), np.sin(ang)], axis=1)
@@ -280,20 +274,61 @@ def test_pocket_film_load_from_the_node_kinematics(run):
         s = x - (xc + rm * er)
         s_t, s_r = np.sum(s * et, axis=1), np.sum(s * er, axis=1)
         for iw, (n_t, n_r) in enumerate(normals):
-            gap = sigma - (s_t * n_t + s_r * n_r)
             nv = n_t * et + n_r * er
             t = np.stack([-nv[:, 1], nv[:, 0]], axis=1)
-            cp = x + r * nv
-            arm = cp - xc
+            arm = x + r * nv - xc
             v_cage = vc + wc[:, None] * np.stack([-arm[:, 1], arm[:, 0]], axis=1)
-            v_cp = vr + wc[:, None] * r * t
             u1 = (w - wc) * r
-            u2 = np.sum((v_cage - v_cp) * t, axis=1)
-            np.testing.assert_allclose(rec[:, j, bf.R_U_WALL + iw], u1 - u2, rtol=1e-5,
-                                       atol=1e-6 * np.max(np.abs(u1 - u2)))
-            film = gap > pk.film_threshold
-            load = 4.9 * eta * 0.5 * np.abs(u1 + u2) * r * g.roller_length / gap
-            np.testing.assert_allclose(rec[film, j, bf.R_FN_WALL + iw], load[film], rtol=1e-5)
-            checked += int(np.sum(film))
-            u_scale = max(u_scale, float(np.max(np.abs(u1 + u2))))
-    assert checked > 0.5 * 4 * Z * n and u_scale > 1.0  # most walls are open, and entrained
+            u2 = np.sum((v_cage - (vr + wc[:, None] * r * t)) * t, axis=1)
+            gaps[:, j, iw] = sigma - (s_t * n_t + s_r * n_r)
+            slide[:, j, iw] = u1 - u2
+            load[:, j, iw] = 4.9 * eta * 0.5 * np.abs(u1 + u2) * r * g.roller_length / gaps[:, j, iw]
+    return gaps, slide, load
+
+
+def test_pocket_film_load_from_the_node_kinematics(run):
+    """Every open V-pocket wall (gap above the film threshold, no asperity load) at every recorded
+    sample carries the load and the sliding speed of ``_pocket_films``."""
+    kind, p, model, arr = run
+    assert p.pocket.shape == "v"
+    n = len(arr["t"])
+    gaps, slide, load = _pocket_films(p, arr["q"].reshape(n, Z + 2, 3).astype(float),
+                                      arr["qd"].reshape(n, Z + 2, 3).astype(float))
+    rec = arr["rec"].astype(float)
+    film = gaps > p.pocket.film_threshold
+    u = rec[:, :, bf.R_U_WALL:bf.R_U_WALL + 4]
+    np.testing.assert_allclose(u, slide, rtol=1e-5, atol=1e-6 * np.max(np.abs(slide)))
+    np.testing.assert_allclose(rec[:, :, bf.R_FN_WALL:bf.R_FN_WALL + 4][film], load[film], rtol=1e-5)
+    assert np.sum(film) > 0.5 * film.size  # most walls are open
+
+
+def test_pocket_film_load_when_the_rollers_slide_along_the_walls(run):
+    """The same at states where each roller also moves along its pocket, +-0.5 m/s relative to the
+    cage (every 25th recorded sample, evaluated by each engine's public call in double precision):
+    the wall's surface then entrains the film as much as the roller's, and the load tells their sum
+    from their difference."""
+    kind, p, model, arr = run
+    n = len(arr["t"])
+    idx = np.arange(0, n, 25)
+    q = arr["q"].reshape(n, Z + 2, 3)[idx].astype(float)
+    v = arr["qd"].reshape(n, Z + 2, 3)[idx].astype(float).copy()
+    ang = q[:, Z + 1, 2][:, None] + 2.0 * math.pi * np.arange(Z)[None, :] / Z
+    push = 0.5 * np.where(np.arange(Z) % 2 == 0, 1.0, -1.0)[None, :]
+    v[:, 1:Z + 1, 0] += -np.sin(ang) * push
+    v[:, 1:Z + 1, 1] += np.cos(ang) * push
+    gaps, slide, load = _pocket_films(p, q, v)
+    nb = 3 * (Z + 2)
+    rec = np.empty((len(idx), Z, bf.N_REC))
+    for k, i in enumerate(idx):
+        qk, vk = q[k].ravel(), v[k].ravel()
+        if kind == "exudyn":
+            _, rec[k], _ = model.evaluate(np.concatenate([qk, np.zeros(bf.N_ACC)]),
+                                          np.concatenate([vk, arr["acc"][i]]), arr["t"][i])
+        else:
+            _, rec[k], _ = model.evaluate(np.concatenate([qk, vk, arr["acc"][i]]), arr["t"][i])
+    assert vk.size == nb
+    film = gaps > p.pocket.film_threshold
+    np.testing.assert_allclose(rec[:, :, bf.R_U_WALL:bf.R_U_WALL + 4], slide, rtol=1e-9,
+                               atol=1e-12 * np.max(np.abs(slide)))
+    np.testing.assert_allclose(rec[:, :, bf.R_FN_WALL:bf.R_FN_WALL + 4][film], load[film], rtol=1e-9)
+    assert np.sum(film) > 0.5 * film.size
