@@ -11,7 +11,7 @@ figure (``REGRESSION_TESTS``: the golden runs and the animation's frames) catch 
 so they are left out of that run: ``caught`` means that a test which knows the right value (a hand
 value, a closed-form limit, the other engine, a conservation law) fails.  For the shared physics
 files (``PHYSICS``) the regression modules are run as well (``caught_by_regression``) and the value
-tests are the whole rest of the suite (but ``ENVIRONMENT_TESTS``), run with an empty numba cache of
+tests are the whole rest of the suite (but ``NO_VALUE_TESTS``), run with an empty numba cache of
 their own and stopped at the first failure.
 
 Usage (a developer script; some minutes per physics bug)::
@@ -47,10 +47,11 @@ PHYSICS = (LAWS, GEOM, DER, KER)  # shared by both engines, or (KER) changed in 
 # tests that compare with stored numbers or check a figure: they catch change, not error
 REGRESSION_TESTS = ("tests/test_golden.py", "tests/test_animate.py")
 MAX_LISTED = 5  # failing tests listed per bug (pytest stops after as many)
-# they build the site, execute the notebooks and install the package: they need the data files of a whole
-# environment (nbconvert's templates, the Jupyter kernel), which the scratch clone's does not have, and
-# check no physics value
-ENVIRONMENT_TESTS = ("tests/test_docs_site.py", "tests/test_notebooks.py", "tests/test_fresh_install.py")
+# they build the site, execute the notebooks, install the package and check the repository's prose and
+# pages: no physics value; the first three need the data files of a whole environment (nbconvert's
+# templates, the Jupyter kernel), which the scratch clone's does not have
+NO_VALUE_TESTS = ("tests/test_docs_site.py", "tests/test_notebooks.py", "tests/test_fresh_install.py",
+                  "tests/test_repository.py")
 # for the physics bugs: these modules run first, then the others in alphabetical order
 PHYSICS_FIRST = ("tests/test_laws.py", "tests/test_pocket_geometry.py", "tests/test_parameters.py",
                  "tests/test_power_by_hand.py", "tests/test_static_limits.py", "tests/test_dissipation_and_damping.py",
@@ -220,7 +221,7 @@ def _failing(r: subprocess.CompletedProcess) -> list[str]:
 
 def _physics_value_tests(clone: Path) -> list[str]:
     """The test modules a physics bug runs against, in order: PHYSICS_FIRST, then the rest."""
-    left_out = set(PHYSICS_FIRST) | set(REGRESSION_TESTS) | set(ENVIRONMENT_TESTS)
+    left_out = set(PHYSICS_FIRST) | set(REGRESSION_TESTS) | set(NO_VALUE_TESTS)
     rest = sorted(f"tests/{f.name}" for f in (clone / "tests").glob("test_*.py"))
     return [*PHYSICS_FIRST, *(f for f in rest if f not in left_out)]
 
