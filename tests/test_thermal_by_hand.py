@@ -208,8 +208,9 @@ def test_film_temperature_uses_the_guiding_ring(guidance, ring):
 def test_warm_up_stores_the_heat_that_entered_and_did_not_leave():
     """sum_i C_i (T_i(t) - T_i(0)), with the capacities formed in the test, equals
     int_0^t (sum of sources - heat into the boundaries) dt.  The run is cut into pieces of growing
-    length so that Simpson's rule resolves the cavity oil's fast start (time constant C_oil / G of
-    some 0.02 s) as well as the steel's hours; the heat stored after 3000 s is some 3e5 J."""
+    length so that Simpson's rule resolves the cavity oil's fast start (C_oil / G, its capacity over
+    the conductance of its paths, 3.5 ms) as well as the steel's hours; the heat
+    stored after 3000 s is some 3e5 J."""
     net = _network(BearingParams())
     c = np.array([hand_capacities()[n] for n in NODES])
     q_total = float(np.sum(net.sources))
@@ -223,6 +224,8 @@ def test_warm_up_stores_the_heat_that_entered_and_did_not_leave():
     stored = float(np.sum(c * (T0 - T_start)))
     assert stored > 2e5
     assert stored == pytest.approx(inflow, rel=1e-8)
-    # the tolerance resolves the smallest node's share of the stored heat, the cavity oil's
+    # the oil's time constant, and the tolerance resolves its share of the stored heat, the smallest
+    g_oil = sum(g for e, g in zip(net.edges, net.conductances(T0), strict=True) if "oil" in (e.a, e.b))
+    assert c[NODES.index("oil")] / g_oil == pytest.approx(3.5e-3, rel=0.02)
     dT_oil = T0[NODES.index("oil")] - T_start[NODES.index("oil")]
     assert c[NODES.index("oil")] * dT_oil > 1000 * 1e-8 * stored
