@@ -212,6 +212,11 @@ def add_bearing_sensors(model: Any, directory: str | Path | None = None, store_i
     n_coord = 3 * (model.z + 2) + bf.N_ACC
     q = np.zeros(n_coord)
     qd = np.zeros(n_coord)
+    # read-only views of the buffers (the argument types of the force callback's kernel, so that numba
+    # compiles no second specialisation of it; see bf.evaluate_forces)
+    q_kernel, qd_kernel = q.view(), qd.view()
+    q_kernel.flags.writeable = False
+    qd_kernel.flags.writeable = False
     vectors = _sensor_vectors(rec, grec, qd, 3 * (model.z + 2))
     sdata = mbs.systemData
 
@@ -219,7 +224,7 @@ def add_bearing_sensors(model: Any, directory: str | Path | None = None, store_i
         q[:] = sdata.GetODE2Coordinates(configuration=configuration)
         qd[:] = sdata.GetODE2Coordinates_t(configuration=configuration)
         rec[:] = 0.0  # the arc pocket writes walls a and c only
-        kernel(t, q, qd, par, F, rec, grec, flag, True)
+        kernel(t, q_kernel, qd_kernel, par, F, rec, grec, flag, True)
         state["t"] = t
         sensors.evaluations += 1
 
