@@ -24,7 +24,7 @@ from typing import Any
 import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
-from vpocket_crb.models.engines.assembly import BearingItems, add_bearing
+from vpocket_crb.models.engines.assembly import BearingItems, add_bearing, rk44_settings
 from vpocket_crb.models.params.derived import derive
 from vpocket_crb.models.params.parameters import BearingParams
 from vpocket_crb.models.start.initial_state import quasi_static_state
@@ -94,14 +94,7 @@ def run(rotor: Rotor, t_end: float, step: float = 2.0e-6) -> dict[str, Any]:
                for node in (rotor.bearing.inner_ring_node, rotor.disk_node) for var in (ovt.Position, ovt.Velocity)}
     mbs.Assemble()
     rotor.bearing.warm_up()
-    s = exu.SimulationSettings()
-    n = int(round(t_end / step))
-    s.timeIntegration.numberOfSteps = n
-    s.timeIntegration.endTime = n * step
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.explicit.computeEndOfStepAccelerations = False
-    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.solution.file.write = False
+    s = rk44_settings(t_end, step)
     s.solution.sensors.writePeriod = step
     mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.RK44)
     data = {key: mbs.GetSensorStoredData(num) for key, num in sensors.items()}

@@ -18,25 +18,13 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 import pytest
-from vpocket_crb.models.engines.assembly import add_bearing
+from vpocket_crb.models.engines.assembly import add_bearing, rk44_settings
 from vpocket_crb.models.engines.exudyn_model import ExudynBearing
 from vpocket_crb.models.params.parameters import BearingParams
 
 ROOT = Path(__file__).resolve().parents[1]
 STEP = 2.0e-6
 PARAMS = BearingParams().replace(geometry__n_rollers=8, operating__radial_load=500.0)
-
-
-def _settings(t_end: float) -> exu.SimulationSettings:
-    s = exu.SimulationSettings()
-    n = int(round(t_end / STEP))
-    s.timeIntegration.numberOfSteps = n
-    s.timeIntegration.endTime = n * STEP
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.explicit.computeEndOfStepAccelerations = False
-    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.solution.file.write = False
-    return s
 
 
 def test_items_beside_another_body_follow_the_bearing_alone():
@@ -53,7 +41,7 @@ def test_items_beside_another_body_follow_the_bearing_alone():
     assert int(items.inner_ring_node) == 1 and int(items.cage_node) == PARAMS.geometry.n_rollers + 2
     mbs.Assemble()
     items.warm_up()
-    mbs.SolveDynamic(_settings(1.0e-3), solverType=exu.DynamicSolverType.RK44)
+    mbs.SolveDynamic(rk44_settings(1.0e-3, STEP), solverType=exu.DynamicSolverType.RK44)
     cur = exu.ConfigurationType.Current
     for k, node in enumerate(items.nodes):
         q = np.asarray(mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates, cur))

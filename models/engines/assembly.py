@@ -212,6 +212,27 @@ def add_accumulators(mbs: Any, n_nodes: int) -> tuple[int, Any]:
     return acc_node, mass
 
 
+def rk44_settings(t_end: float, step: float = defaults.STEP) -> Any:
+    """Exudyn settings of a fixed-step RK44 solve from 0 to ``t_end`` / s at ``step`` / s, as the
+    bearing alone is run: no solution file, the sparse solver for its block-diagonal mass matrix, no
+    accelerations at the step ends (the force function records what it needs).
+
+    Returns
+    -------
+    exudyn.SimulationSettings
+        For ``mbs.SolveDynamic(settings, solverType=exudyn.DynamicSolverType.RK44)``.
+    """
+    s = exu.SimulationSettings()
+    n = int(round(t_end / step))
+    s.timeIntegration.numberOfSteps = n
+    s.timeIntegration.endTime = n * step
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.explicit.computeEndOfStepAccelerations = False
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    s.solution.file.write = False
+    return s
+
+
 def add_bearing(mbs: Any, params: BearingParams, *, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
                 speed_fraction: float = 1.0, penetration_limit: float = defaults.PENETRATION_LIMIT,
                 derived: Derived | None = None, workspace: tuple[np.ndarray, ...] | None = None,
