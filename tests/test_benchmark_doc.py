@@ -19,7 +19,7 @@ def test_cost_table_in_the_docs_matches_the_benchmark_files():
     assert block == bm.cost_table(before, after)
     assert doc == bm.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
     readme = (ROOT / "README.md").read_text()
-    assert "<!-- bench:default_case_s -->" in readme
+    assert "<!-- bench:default_window_ms -->" in readme  # the default case's own times: docs/data/first_run.json
     assert readme == bm.render_bench_values(readme, after)
     for key in ("bodies_only_ms_per_step", "empty_callback_ms_per_step", "ratio_model_to_empty_callback",
                 "ratio_ode_to_builtin", "default_case_wall_s", "crossing_ms_per_step", "full_study_wall_s"):

@@ -197,7 +197,7 @@ def test_stable_stage_starts_at_the_later_of_the_two_cuts():
         assert ss.mser_truncation(power) == (5 * m_power, True)
         assert ss.mser_truncation(cage) == (5 * m_cage, True)
         t, acc, theta = accumulate(power, cage)
-        s = ss.analyse(t, acc, theta, tol=0.01)
+        s = ss.analyse(t, acc, theta, tol=0.01, continuation=0.0)  # this record alone (no continuation check)
         assert s.i0 == 60 and s.t0 == pytest.approx(60 * DT, rel=1e-12)
         assert s.converged and s.transient_end_seen
         assert s.total_W == pytest.approx(float(np.mean(power[60:])), rel=1e-12)
