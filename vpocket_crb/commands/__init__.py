@@ -1,20 +1,30 @@
 """The command-line programs; each module has ``main(argv) -> int`` (0 a good result, 1 a run that failed,
 2 bad input, 3 a result that is not good: docs/input_checks.md).
 
-This package's own module holds what every subcommand shares: its name (:func:`prog`) and the report of
-a case's status (:func:`report_status`).
+This package's own module holds what every subcommand shares: its name (:func:`prog`), the options a user
+gave (:func:`given`) and the report of a case's status (:func:`report_status`).
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 
 def prog(name: str) -> str:
     """The name a subcommand gives itself in its usage, examples and messages: ``vpocket-crb NAME``,
     whether it runs as ``vpocket-crb NAME``, ``python -m vpocket_crb NAME`` or ``python scripts/...``."""
     return f"vpocket-crb {name}"
+
+
+def given(a: argparse.Namespace, targets: Mapping[str, str]) -> dict[str, Any]:
+    """The options the user gave, under the names they set: ``{target: value}`` for every ``option ->
+    target`` of ``targets`` whose value in ``a`` is not None (an explicit zero is kept), in the order of
+    ``targets``. The one builder of parameter overrides and run options from the command line."""
+    return {target: getattr(a, option) for option, target in targets.items() if getattr(a, option) is not None}
 
 
 def report_status(summary: dict, out: Path, name: str = "case") -> int:

@@ -29,7 +29,7 @@ import os
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands import prog, report_status
+from vpocket_crb.commands import given, prog, report_status
 from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs, thermal_option_keys
 from vpocket_crb.models.params import defaults
 from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError, load_toml
@@ -78,19 +78,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
 
 def build_params(a: argparse.Namespace) -> BearingParams:
     p = load_toml(a.params) if a.params else BearingParams()
-    upd = {}
-    if a.speed is not None:
-        upd["operating__inner_speed_rpm"] = a.speed
-    if a.load is not None:
-        upd["operating__radial_load"] = a.load
-    if a.pocket is not None:
-        upd["pocket__shape"] = a.pocket
-    if a.alpha is not None:
-        upd["pocket__alpha_deg"] = a.alpha
-    if a.beta is not None:
-        upd["pocket__beta_deg"] = a.beta
-    if a.rollers is not None:
-        upd["geometry__n_rollers"] = a.rollers
+    upd = {key.replace(".", "__"): value for key, value in given(a, OPTION_KEYS).items()}
     return p.replace(**upd) if upd else p
 
 

@@ -32,7 +32,7 @@ import math
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import given, prog
 from vpocket_crb.models.params.parameters import ParameterError
 from vpocket_crb.models.run import interrupt
 from vpocket_crb.models.studies import study as st
@@ -74,6 +74,10 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     return ap.parse_args(argv)
 
 
+#: The run options the study command passes on to every case, under their own names.
+RUN_OPTION_NAMES = ("engine", "step", "t_max", "tol", "min_start")
+
+
 def _positive(name: str, value: float | None) -> None:
     if value is not None and not (math.isfinite(value) and value > 0):
         raise ParameterError(f"{name} must be a finite number > 0, got {value!r}")
@@ -81,17 +85,7 @@ def _positive(name: str, value: float | None) -> None:
 
 def build_specs(a: argparse.Namespace) -> list[st.CaseSpec]:
     """The specs of the chosen study (raises ParameterError for bad options)."""
-    opts: dict[str, object] = {}
-    if a.engine is not None:
-        opts["engine"] = a.engine
-    if a.step is not None:
-        opts["step"] = a.step
-    if a.t_max is not None:
-        opts["t_max"] = a.t_max
-    if a.tol is not None:
-        opts["tol"] = a.tol
-    if a.min_start is not None:
-        opts["min_start"] = a.min_start
+    opts: dict[str, object] = given(a, {name: name for name in RUN_OPTION_NAMES})
     extra: dict[str, object] = {}
     speeds, loads, pockets = st.PAPER_SPEEDS_RPM, st.PAPER_LOADS_N, st.V_GRID_POCKETS + (st.ARC,)
     if a.quick:
