@@ -53,6 +53,11 @@ class SchedulerError(ParameterError):
     """The Dask scheduler given could not be reached."""
 
 
+class RunFolderError(ParameterError):
+    """A saved run folder (or a window of it) that cannot be drawn: missing, incomplete or unreadable
+    files, arrays of the wrong shape, or an empty time window."""
+
+
 class RunFailure(VpocketCrbError, RuntimeError):
     """A run left the physical range.
 

@@ -14,9 +14,8 @@ import json
 import sys
 from pathlib import Path
 
+from vpocket_crb.benchmarks.cost_doc import render_bench_values, render_cost_doc
 from vpocket_crb.models.output.safe_io import update_generated_pages
-
-from vpocket_crb.commands.benchmark import render_bench_values, render_cost_doc
 
 
 def main(argv: list[str] | None = None) -> int:

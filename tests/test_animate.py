@@ -20,6 +20,10 @@ def _animate() -> ModuleType:
     return importlib.import_module("vpocket_crb.commands.animate")
 
 
+def _drawing() -> ModuleType:
+    return importlib.import_module("vpocket_crb.models.plotting.animation")
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("anim") / "run"
@@ -66,7 +70,7 @@ def test_still_and_window(tiny_run: Path, tmp_path: Path) -> None:
 def test_frame_positions_and_arrows(tiny_run: Path) -> None:
     """Drawn positions: true at K = 1, radial offsets from the pitch circle times K otherwise;
     arrow vectors are the recorded forces along the contact normals."""
-    an = _animate()
+    an = _drawing()
     summary, arr, geo = an.load_run(tiny_run)
     i = len(arr["t"]) - 1
     true = an.frame_state(geo, arr, i, 1.0)

@@ -5,8 +5,7 @@ import json
 from pathlib import Path
 
 import pytest
-
-from vpocket_crb.commands import benchmark as bm
+from vpocket_crb.benchmarks import cost_doc, suite
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -16,11 +15,11 @@ def test_cost_table_in_the_docs_matches_the_benchmark_files():
     after = json.loads((ROOT / "docs" / "data" / "benchmark.json").read_text())
     doc = (ROOT / "docs" / "model.md").read_text()
     block = doc.split("<!-- cost-table begin -->\n", 1)[1].split("<!-- cost-table end -->", 1)[0]
-    assert block == bm.cost_table(before, after)
-    assert doc == bm.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
+    assert block == cost_doc.cost_table(before, after)
+    assert doc == cost_doc.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
     readme = (ROOT / "README.md").read_text()
     assert "<!-- bench:default_window_ms -->" in readme  # the default case's own times: docs/data/first_run.json
-    assert readme == bm.render_bench_values(readme, after)
+    assert readme == cost_doc.render_bench_values(readme, after)
     for key in ("bodies_only_ms_per_step", "empty_callback_ms_per_step", "ratio_model_to_empty_callback",
                 "ratio_ode_to_builtin", "default_case_wall_s", "crossing_ms_per_step", "full_study_wall_s"):
         assert key in after
@@ -35,13 +34,13 @@ def test_cost_values_by_hand():
              "cpu_ms_per_step": {"model": 0.06, "ode": 0.013, "ode_arc": 0.052},
              "full_study": {"per_case": {"start_v_s": 100.0, "start_arc_s": 30.0, "window_v_s": 50.0,
                                          "window_arc_s": 20.0}}}
-    v = bm.cost_values(after)
+    v = cost_doc.cost_values(after)
     assert v["window_s"] == f"{52500 * 0.06e-3:.1f}" and v["window_floor_s"] == f"{52500 * 0.04e-3:.1f}"
     assert v["study_start_share"] == "65 %" and v["study_arc_share"] == "25 %"  # 130/200, 50/200
     assert v["arc_over_v"] == "4.0" and v["crossing_ratio"] == "1.50"
     assert v["default_window_ms"] == "105" and v["default_case_s"] == "—" and v["default_floor_s"] == "—"
     after["default_case"].update(balanced_start_wall_s=1.5, rest_wall_s=2.0)
-    assert bm.cost_values(after)["default_floor_s"] == f"{52500 * 0.04e-3 + 1.5 + 2.0:.1f}"
+    assert cost_doc.cost_values(after)["default_floor_s"] == f"{52500 * 0.04e-3 + 1.5 + 2.0:.1f}"
 
 
 def test_study_estimate_by_hand(tmp_path, monkeypatch):
@@ -50,9 +49,9 @@ def test_study_estimate_by_hand(tmp_path, monkeypatch):
     data.mkdir(parents=True)
     (data / "speed.csv").write_text("case_id,pocket,simulated_s\na,v,0.05\nb,arc,0.1\n")
     (data / "load.csv").write_text("case_id,pocket,simulated_s\na,v,0.05\nc,v,0.2\n")  # a again: counted once
-    monkeypatch.setattr(bm, "ROOT", tmp_path)
+    monkeypatch.setattr(suite, "ROOT", tmp_path)
     cpu = {"ode": 0.02, "ode_arc": 0.08, "model": 0.07, "model_arc": 0.13}
-    est = bm.study_estimate(cpu, 2e-6, 0.4, workers=2)
+    est = suite.study_estimate(cpu, 2e-6, 0.4, workers=2)
     start_steps = 0.4 / 4e-6  # 1e5 steps of the ODE at the start's step
     by_hand = (2 * start_steps * 0.02e-3 + start_steps * 0.08e-3  # starts: V, V, arc
                + (0.05 + 0.2) / 2e-6 * 0.07e-3 + 0.1 / 2e-6 * 0.13e-3)  # windows
@@ -60,7 +59,7 @@ def test_study_estimate_by_hand(tmp_path, monkeypatch):
     assert est["cpu_s_all_cases"] == pytest.approx(by_hand, rel=1e-12)
     # a row run on the ODE twin has its window at the ODE's cost
     (data / "speed.csv").write_text("case_id,pocket,simulated_s,engine\na,v,0.05,ode\nb,arc,0.1,ode\n")
-    est = bm.study_estimate(cpu, 2e-6, 0.4, workers=2)
+    est = suite.study_estimate(cpu, 2e-6, 0.4, workers=2)
     by_hand = (2 * start_steps * 0.02e-3 + start_steps * 0.08e-3
                + 0.05 / 2e-6 * 0.02e-3 + 0.2 / 2e-6 * 0.07e-3 + 0.1 / 2e-6 * 0.08e-3)
     assert est["cpu_s_all_cases"] == pytest.approx(by_hand, rel=1e-12)
@@ -98,7 +97,7 @@ def test_study_split_adds_the_case_files_by_part_and_shape(tmp_path):
         (cases / f"{name}.json").write_text(json.dumps({"row": {"pocket": pocket, "wall_s": window},
                                                         "summary": {"start": {"wall_s": start, "iterations": its,
                                                                               "simulated_s": simulated[name]}}}))
-    split = bm._study_split(tmp_path)
+    split = suite._study_split(tmp_path)
     phases = split.pop("start_simulated_s")
     assert split == {"start_v_s": 3.5, "start_arc_s": 4.0, "window_v_s": 1.75, "window_arc_s": 8.5,
                      "cases_v": 2, "cases_arc": 1}
@@ -108,5 +107,5 @@ def test_study_split_adds_the_case_files_by_part_and_shape(tmp_path):
     after = {"full_study_wall_s": 100.0, "full_study": {"per_case": {**split, "start_simulated_s": phases}}}
     search = (0.06 + 0.12) / 0.66
     start_share = 7.5 / 17.75
-    assert bm.cost_values(after)["study_perfect_hint_s"] == f"{100.0 * (1 - search * start_share):.0f}"
-    assert bm.cost_values(after)["start_settle_share"] == f"{100 * 0.3 / 0.66:.0f} %"
+    assert cost_doc.cost_values(after)["study_perfect_hint_s"] == f"{100.0 * (1 - search * start_share):.0f}"
+    assert cost_doc.cost_values(after)["start_settle_share"] == f"{100 * 0.3 / 0.66:.0f} %"

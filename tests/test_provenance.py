@@ -79,15 +79,18 @@ def test_summary_of_a_run_carries_it():
 
 
 def test_benchmark_writes_it(monkeypatch, tmp_path):
+    from vpocket_crb.benchmarks import suite
+
     from vpocket_crb.commands import benchmark as bm
 
     for name in ("time_model", "time_model_sensors", "time_builtin", "time_ode"):  # the timings take minutes
-        monkeypatch.setattr(bm, name, lambda n, step, params=None: (0.1, 0.1))
-    monkeypatch.setattr(bm, "_floor", lambda variant: (lambda n, step: (0.05, 0.05)))
-    monkeypatch.setattr(bm, "import_times", lambda runs=3: {"case_modules_s": 0.5})
-    monkeypatch.setattr(bm, "end_to_end", lambda out: {"wall_s": 1.0, "cpu_s": 1.0, "peak_rss_mb": 1.0,
-                                                       "stable_converged": True, "dissipated_total_W": 1.0,
-                                                       "power_loss_total_W": 1.0, "balanced_start_simulated_s": 0.4})
+        monkeypatch.setattr(suite, name, lambda n, step, params=None: (0.1, 0.1))
+    monkeypatch.setattr(suite, "_floor", lambda variant: (lambda n, step: (0.05, 0.05)))
+    monkeypatch.setattr(suite, "import_times", lambda runs=3: {"case_modules_s": 0.5})
+    monkeypatch.setattr(suite, "end_to_end", lambda out: {"wall_s": 1.0, "cpu_s": 1.0, "peak_rss_mb": 1.0,
+                                                          "stable_converged": True, "dissipated_total_W": 1.0,
+                                                          "power_loss_total_W": 1.0,
+                                                          "balanced_start_simulated_s": 0.4})
     assert bm.main(["--out", str(tmp_path), "--quick"]) == 0
     rec = json.loads((tmp_path / "benchmark.json").read_text())["provenance"]
     assert rec["run_options"]["quick"] is True and rec["libraries"]["exudyn"] == metadata.version("exudyn")

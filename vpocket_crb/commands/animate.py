@@ -32,376 +32,22 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
+import os
 import sys
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.animation as manimation
-import matplotlib.pyplot as plt
-import numpy as np
 from matplotlib.backend_bases import FigureCanvasBase
-from matplotlib.patches import Circle, Polygon, Wedge
 
 from vpocket_crb.commands import prog
-from vpocket_crb.models.output.safe_io import (
-    OutputPathError,
-    add_to_manifest,
-    atomic_path,
-    check_output_file,
-    output_lock,
-)
+from vpocket_crb.models.errors import ParameterError
+from vpocket_crb.models.output.safe_io import OutputPathError, check_output_file, output_lock
+from vpocket_crb.models.plotting.animation import load_run, render, window_indices
 
 PROG = prog("animate")
-ROOT = Path(__file__).resolve().parents[2]
-
-REQUIRED_ARRAYS = ("t", "q", "qd", "rec", "rec_columns")
-FORCE_COLUMNS = ("Fn_in", "Fn_out", "Fn_a", "Fn_b", "Fn_c", "Fn_d")
-MM = 1.0e3  # drawing unit: mm
 
 
-class RunError(ValueError):
-    """The run folder or an option is unusable (exit code 2)."""
-
-
-@dataclass(frozen=True)
-class Geometry:
-    """Everything the drawing needs, in metres / radians."""
-
-    z: int
-    r: float  # roller radius
-    rm: float  # pitch radius
-    r_in: float  # inner raceway radius
-    r_out: float  # outer raceway radius
-    bore: float  # bore radius
-    od: float  # outside radius
-    cage_in: float
-    cage_out: float
-    shape: str  # "v" or "arc"
-    alpha: float
-    beta: float
-    sigma: float
-    lim_out: float
-    lim_in: float
-    guidance: str
-    guide_clearance: float
-
-
-# ------------------------------------------------------------------------------------- loading
-def load_run(run: Path) -> tuple[dict[str, Any], dict[str, np.ndarray], Geometry]:
-    """summary.json and timeseries.npz of a run folder, checked; raises RunError."""
-    if not run.is_dir():
-        raise RunError(f"no such run folder: {run}")
-    missing = [f for f in ("summary.json", "timeseries.npz") if not (run / f).is_file()]
-    if missing:
-        raise RunError(f"run folder {run} is incomplete: missing {', '.join(missing)} "
-                       "(write it with vpocket-crb case --out DIR)")
-    try:
-        summary = json.loads((run / "summary.json").read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise RunError(f"{run / 'summary.json'}: not readable JSON: {exc}") from exc
-    try:
-        with np.load(run / "timeseries.npz", allow_pickle=False) as npz:
-            absent = [k for k in REQUIRED_ARRAYS if k not in npz.files]
-            if absent:
-                raise RunError(f"{run / 'timeseries.npz'} lacks the arrays {', '.join(absent)}")
-            arr = {k: np.asarray(npz[k]) for k in REQUIRED_ARRAYS}
-    except RunError:
-        raise
-    except Exception as exc:  # zip/format errors of a truncated file
-        raise RunError(f"{run / 'timeseries.npz'}: not readable: {exc}") from exc
-    geo = geometry_from_summary(summary)
-    n = arr["t"].shape[0]
-    cols = [str(c) for c in arr["rec_columns"]]
-    lacking = [c for c in FORCE_COLUMNS if c not in cols]
-    if lacking:
-        raise RunError(f"timeseries.npz rec_columns lack {', '.join(lacking)}")
-    if n < 1:
-        raise RunError("timeseries.npz holds no samples")
-    nq = 3 * (geo.z + 2)
-    for key, shape in (("q", (n, nq)), ("qd", (n, nq)), ("rec", (n, geo.z, len(cols)))):
-        if arr[key].shape != shape:
-            raise RunError(f"timeseries.npz: {key} has shape {arr[key].shape}, expected {shape} "
-                           f"for {geo.z} rollers")
-    if not np.all(np.diff(arr["t"]) > 0):
-        raise RunError("timeseries.npz: t is not increasing")
-    arr["col"] = np.array([cols.index(c) for c in FORCE_COLUMNS])
-    return summary, arr, geo
-
-
-def geometry_from_summary(summary: dict[str, Any]) -> Geometry:
-    """Drawing geometry from the run's inputs and derived values (raises RunError if absent)."""
-    try:
-        inp = summary["inputs"]
-        g, pk, gd = inp["geometry"], inp["pocket"], inp["guide"]
-        der = summary.get("derived")
-        if der is None:  # older summaries: derive from the inputs
-            from vpocket_crb.models.params.derived import derive
-            from vpocket_crb.models.params.parameters import BearingParams
-            der = derive(BearingParams.from_dict(inp)).to_dict()
-        return Geometry(
-            z=int(g["n_rollers"]), r=0.5 * float(g["roller_diameter"]), rm=0.5 * float(der["pitch_diameter_m"]),
-            r_in=0.5 * float(der["inner_raceway_diameter_m"]), r_out=0.5 * float(der["outer_raceway_diameter_m"]),
-            bore=0.5 * float(g["bore_diameter"]), od=0.5 * float(g["outside_diameter"]),
-            cage_in=0.5 * float(g["cage_inner_diameter"]), cage_out=0.5 * float(g["cage_outer_diameter"]),
-            shape=str(pk["shape"]), alpha=math.radians(float(pk["alpha_deg"])),
-            beta=math.radians(float(pk["beta_deg"])), sigma=float(pk["clearance"]),
-            lim_out=float(der["arc_limit_outer_rad"]), lim_in=float(der["arc_limit_inner_rad"]),
-            guidance=str(gd["guidance"]), guide_clearance=float(gd["clearance"]))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise RunError(f"summary.json lacks the bearing inputs ({exc!r})") from exc
-
-
-# ------------------------------------------------------------------------------------- geometry
-def pocket_outline(geo: Geometry, n: int = 24) -> np.ndarray:
-    """Cut-out of one pocket in the pocket frame (t, r), within the cage ring: (m, 2) in m.
-
-    V pocket: on each side |t| <= min over its two walls of (R_a - r n_r) / n_t (walls at distance
-    R_a = r + sigma from the pocket centre); arc pocket: |t| <= sqrt(R_a^2 - r^2)."""
-    big_r = geo.r + geo.sigma
-    rr = np.linspace(geo.cage_in - geo.rm, geo.cage_out - geo.rm, n)
-    if geo.shape == "v":
-        t_a = (big_r - rr * math.cos(geo.alpha)) / math.sin(geo.alpha)
-        t_b = (big_r + rr * math.cos(geo.beta)) / math.sin(geo.beta)
-        tmax = np.minimum(t_a, t_b)
-        # the V vertex (walls a and b meet), included exactly when it lies inside the ring
-        rv = big_r * (1.0 / math.sin(geo.alpha) - 1.0 / math.sin(geo.beta)) / (
-            1.0 / math.tan(geo.alpha) + 1.0 / math.tan(geo.beta))
-        if rr[0] < rv < rr[-1]:
-            rr = np.sort(np.append(rr, rv))
-            tmax = np.minimum((big_r - rr * math.cos(geo.alpha)) / math.sin(geo.alpha),
-                              (big_r + rr * math.cos(geo.beta)) / math.sin(geo.beta))
-    else:
-        tmax = np.sqrt(np.maximum(big_r**2 - rr**2, 0.0))
-    lead = np.column_stack([tmax, rr])
-    trail = np.column_stack([-tmax[::-1], rr[::-1]])
-    return np.vstack([lead, trail])
-
-
-def wall_normals(geo: Geometry, st: np.ndarray, sr: np.ndarray) -> np.ndarray:
-    """Unit normals (n_t, n_r) of the walls a, b, c, d (V) or of the leading/trailing arcs (stored
-    as a and c) for roller offsets (st, sr): shape (Z, 4, 2), zero where a wall does not exist."""
-    from vpocket_crb.contact_callbacks.pocket_geometry import arc_wall, v_wall_normals
-
-    out = np.zeros((len(st), 4, 2))
-    if geo.shape == "v":
-        out[:] = np.array(v_wall_normals(geo.alpha, geo.beta))
-    else:
-        for slot, side in ((0, 1.0), (2, -1.0)):
-            _, nt, nr = arc_wall(st, sr, side, geo.r, geo.sigma, geo.lim_out, geo.lim_in)
-            out[:, slot, 0] = nt
-            out[:, slot, 1] = nr
-    return out
-
-
-@dataclass
-class FrameState:
-    """Drawing coordinates (mm) of one frame."""
-
-    t: float
-    ring_c: np.ndarray  # inner ring centre (drawn)
-    ring_phi: float
-    rollers: np.ndarray  # (Z, 2) drawn centres
-    roller_phi: np.ndarray
-    cage_c: np.ndarray  # true centre
-    pockets: np.ndarray  # (Z, 2) drawn pocket centres
-    pocket_th: np.ndarray  # (Z,) pocket angles
-    arrows: dict[str, tuple[np.ndarray, np.ndarray]]  # kind -> (points (k, 2), vectors in N (k, 2))
-    speeds: tuple[float, float]
-    cage_rel_um: np.ndarray  # cage centre relative to the land centre, um
-
-
-def frame_state(geo: Geometry, arr: dict[str, np.ndarray], i: int, k: float) -> FrameState:
-    """Positions and force arrows of sample i with displacement exaggeration k."""
-    z = geo.z
-    q = arr["q"][i].reshape(z + 2, 3)
-    qd = arr["qd"][i].reshape(z + 2, 3)
-    rec = arr["rec"][i].astype(float)
-    col = arr["col"]
-    ring_c = k * q[0, :2]
-    xy = q[1:z + 1, :2]
-    rho = np.hypot(xy[:, 0], xy[:, 1])
-    psi = np.arctan2(xy[:, 1], xy[:, 0])
-    e_r = np.column_stack([np.cos(psi), np.sin(psi)])
-    rho_d = geo.rm + k * (rho - geo.rm)
-    rollers = rho_d[:, None] * e_r
-    # pockets: true cage centre and angle; roller offset s in its pocket is true
-    th = q[-1, 2] + 2.0 * np.pi * np.arange(z) / z
-    er = np.column_stack([np.cos(th), np.sin(th)])
-    et = np.column_stack([-np.sin(th), np.cos(th)])
-    centre = q[-1, :2] + geo.rm * er
-    s = xy - centre
-    st, sr = np.sum(s * et, axis=1), np.sum(s * er, axis=1)
-    pockets = rollers - s  # the roller's drawn centre minus its true offset
-    # raceway forces on the rollers: +Fn_in n_in at the inner contact, -Fn_out n_out at the outer
-    n_in = rollers - ring_c
-    n_in /= np.linalg.norm(n_in, axis=1)[:, None]
-    f_in, f_out = rec[:, col[0]], rec[:, col[1]]
-    race_pts = np.vstack([rollers - geo.r * n_in, rollers + geo.r * e_r])
-    race_vec = np.vstack([f_in[:, None] * n_in, -f_out[:, None] * e_r])
-    # pocket wall forces on the rollers: -Fn_w n_w at x + r n_w
-    nw = wall_normals(geo, st, sr)
-    pts, vec = [], []
-    for w in range(4):
-        fw = rec[:, col[2 + w]]
-        n_xy = nw[:, w, 0:1] * et + nw[:, w, 1:2] * er
-        pts.append(rollers + geo.r * n_xy)
-        vec.append(-fw[:, None] * n_xy)
-    land = q[0, :2] if geo.guidance == "inner" else np.zeros(2)
-    return FrameState(t=float(arr["t"][i]), ring_c=ring_c * MM, ring_phi=float(q[0, 2]), rollers=rollers * MM,
-                      roller_phi=q[1:z + 1, 2].copy(), cage_c=q[-1, :2] * MM, pockets=pockets * MM,
-                      pocket_th=th, arrows={"raceway": (race_pts * MM, race_vec),
-                                            "pocket": (np.vstack(pts) * MM, np.vstack(vec))},
-                      speeds=(float(qd[0, 2]), float(qd[-1, 2])), cage_rel_um=(q[-1, :2] - land) * 1e6)
-
-
-# ------------------------------------------------------------------------------------- drawing
-class BearingView:
-    """The bearing's artists in one axes (the full view or the zoom on the load zone)."""
-
-    def __init__(self, ax: Any, geo: Geometry, k: float, scales: dict[str, float], lw: float = 1.0,
-                 arrow_width: float = 0.004) -> None:
-        self.ax, self.geo, self.scales = ax, geo, scales
-        ax.set_aspect("equal")
-        # drawn raceway radii: a roller drawn at rm + k (rho - rm) touches them when it really touches
-        self.r_out_d = (geo.rm + geo.r + k * (geo.r_out - geo.r - geo.rm)) * MM
-        self.r_in_d = (geo.rm - geo.r - k * (geo.rm - geo.r - geo.r_in)) * MM
-        ax.add_patch(Wedge((0.0, 0.0), geo.od * MM, 0, 360, width=geo.od * MM - self.r_out_d,
-                           facecolor="0.72", edgecolor="k", lw=0.8 * lw, zorder=1))
-        self.ring = Wedge((0.0, 0.0), self.r_in_d, 0, 360, width=self.r_in_d - geo.bore * MM,
-                          facecolor="0.82", edgecolor="k", lw=0.8 * lw, zorder=1)
-        ax.add_patch(self.ring)
-        (self.ring_mark,) = ax.plot([], [], color="k", lw=1.5 * lw, zorder=2)
-        self.cage = Wedge((0.0, 0.0), geo.cage_out * MM, 0, 360, width=(geo.cage_out - geo.cage_in) * MM,
-                          facecolor="#d9b26f", edgecolor="#8a6d2f", lw=0.6 * lw, zorder=3)
-        ax.add_patch(self.cage)
-        self.outline = pocket_outline(geo) * MM
-        self.pockets = [Polygon(self.outline, closed=True, facecolor="white", edgecolor="#8a6d2f", lw=0.8 * lw,
-                                zorder=4) for _ in range(geo.z)]
-        for pg in self.pockets:
-            ax.add_patch(pg)
-        self.rollers = [Circle((0.0, 0.0), geo.r * MM, facecolor="#9db7d5", edgecolor="#1f3b5c", lw=0.8 * lw,
-                               zorder=5) for _ in range(geo.z)]
-        for c in self.rollers:
-            ax.add_patch(c)
-        (self.spin,) = ax.plot([], [], color="#1f3b5c", lw=1.0 * lw, zorder=6)
-        zeros = {"raceway": np.zeros(2 * geo.z), "pocket": np.zeros(4 * geo.z)}  # one arrow per contact
-        kw = {**ARROW_KW, "width": arrow_width}
-        self.quiv = {kind: ax.quiver(zeros[kind], zeros[kind], zeros[kind], zeros[kind], color=ARROW_COLOURS[kind],
-                                     **kw) for kind in ARROW_COLOURS}
-
-    def update(self, s: FrameState) -> None:
-        geo = self.geo
-        self.ring.set_center(tuple(s.ring_c))
-        ri, rb = self.r_in_d, geo.bore * MM
-        cph, sph = math.cos(s.ring_phi), math.sin(s.ring_phi)
-        self.ring_mark.set_data([s.ring_c[0] + rb * cph, s.ring_c[0] + ri * cph],
-                                [s.ring_c[1] + rb * sph, s.ring_c[1] + ri * sph])
-        self.cage.set_center(tuple(s.cage_c))
-        for j in range(geo.z):
-            c, sn = math.cos(s.pocket_th[j]), math.sin(s.pocket_th[j])
-            rot = np.array([[-sn, c], [c, sn]])  # (t, r) -> (x, y) = t e_t + r e_r
-            self.pockets[j].set_xy(s.pockets[j] + self.outline @ rot)
-            self.rollers[j].set_center(tuple(s.rollers[j]))
-        r = geo.r * MM
-        nan = np.full(geo.z, np.nan)
-        self.spin.set_data(np.column_stack([s.rollers[:, 0], s.rollers[:, 0] + r * np.cos(s.roller_phi), nan]).ravel(),
-                           np.column_stack([s.rollers[:, 1], s.rollers[:, 1] + r * np.sin(s.roller_phi), nan]).ravel())
-        for kind, (pts, vec) in s.arrows.items():
-            v = vec * self.scales[kind]
-            mag = np.hypot(vec[:, 0], vec[:, 1])
-            v[mag <= 1e-3 * max(float(mag.max()), 1e-30)] = 0.0  # no arrow for (near) zero forces
-            # the arrow ends at the contact point: the force pushes the roller from there
-            self.quiv[kind].set_offsets(pts - v)
-            self.quiv[kind].set_UVC(v[:, 0], v[:, 1])
-
-
-ARROW_COLOURS = {"raceway": "tab:red", "pocket": "tab:green"}
-ARROW_KW = {"angles": "xy", "scale_units": "xy", "scale": 1.0, "zorder": 8, "width": 0.004, "headwidth": 3.5,
-            "headlength": 4.0, "headaxislength": 3.5, "minlength": 0.0}
-
-
-class BearingDrawing:
-    """The figure: the whole bearing (left), the cage centre in its guide clearance and a zoom on
-    the load zone at the bottom (right); created once, updated per frame."""
-
-    def __init__(self, geo: Geometry, k: float, scales: dict[str, float], refs: dict[str, float],
-                 summary: dict[str, Any]) -> None:
-        self.geo = geo
-        self.fig = plt.figure(figsize=(11.0, 7.0))
-        ax = self.fig.add_axes([0.005, 0.01, 0.62, 0.88])
-        lim = geo.od * MM * 1.02
-        ax.set_xlim(-lim, lim)
-        ax.set_ylim(-lim, lim)
-        ax.axis("off")
-        self.views = [BearingView(ax, geo, k, scales)]
-        zoom = self.fig.add_axes([0.64, 0.05, 0.35, 0.45])
-        half = 1.5 * (2.0 * math.pi * geo.rm / geo.z) * MM  # three roller pitches wide
-        y_mid = -(geo.rm * MM)
-        zoom.set_xlim(-half, half)
-        zoom.set_ylim(y_mid - 0.62 * half, y_mid + 0.62 * half)
-        zoom.set_xticks([])
-        zoom.set_yticks([])
-        zoom.set_title("load zone (bottom), enlarged", fontsize=8)
-        self.views.append(BearingView(zoom, geo, k, scales, lw=1.5, arrow_width=0.008))
-        ax.add_patch(plt.Rectangle((-half, y_mid - 0.62 * half), 2 * half, 1.24 * half, fill=False, lw=0.8,
-                                   ls="--", edgecolor="0.3", zorder=9))
-        # reference arrows (legend) in the corner of the full view; the zoom uses the same mm per N
-        for j, kind in enumerate(("raceway", "pocket")):
-            length = refs[kind] * scales[kind]
-            x0, y0 = -lim, lim * (0.95 - 0.06 * j)
-            ax.quiver([x0], [y0], [length], [0.0], color=ARROW_COLOURS[kind], **ARROW_KW)
-            ax.text(x0 + length + 1.5, y0, f"{kind} force {refs[kind]:.3g} N", va="center", fontsize=8)
-        pk = summary["inputs"]["pocket"]
-        op = summary["inputs"]["operating"]
-        pocket_txt = (f"V pocket a = {pk['alpha_deg']:g}, b = {pk['beta_deg']:g} deg" if geo.shape == "v"
-                      else "arc pocket")
-        self.fig.text(0.31, 0.985, f"{op['inner_speed_rpm']:.0f} r/min, {op['radial_load']:g} N, {pocket_txt}, "
-                      f"{geo.z} rollers", ha="center", va="top", fontsize=11)
-        self.info = self.fig.text(0.31, 0.945, "", ha="center", va="top", fontsize=9, family="monospace")
-        self.fig.text(0.64, 0.555, f"ring and roller radial displacements and the raceway clearance x {k:g};\n"
-                      "angles, cage and pocket clearance true to scale; arrows: contact\n"
-                      "forces on the rollers (length proportional to the force)", fontsize=7, color="0.25",
-                      va="bottom")
-        ins = self.fig.add_axes([0.70, 0.66, 0.22, 0.28])
-        c_um = geo.guide_clearance * 1e6
-        th = np.linspace(0.0, 2.0 * np.pi, 181)
-        ins.plot(c_um * np.cos(th), c_um * np.sin(th), color="k", lw=0.8)
-        ins.set_xlim(-1.1 * c_um, 1.1 * c_um)
-        ins.set_ylim(-1.1 * c_um, 1.1 * c_um)
-        ins.set_aspect("equal")
-        ins.tick_params(labelsize=7)
-        ins.set_title(f"cage centre vs the {geo.guidance}-ring guide land / um", fontsize=8)
-        (self.trail,) = ins.plot([], [], color="#8a6d2f", lw=0.8)
-        (self.dot,) = ins.plot([], [], "o", color="#8a6d2f", ms=3)
-        self.w_epi = float(summary.get("epicyclic_cage_speed_rad_s", float("nan")))
-
-    def update(self, s: FrameState, trail: np.ndarray) -> None:
-        for view in self.views:
-            view.update(s)
-        w_i, w_c = s.speeds
-        slip = 1.0 - w_c / self.w_epi if self.w_epi else float("nan")
-        self.info.set_text(f"t = {s.t * 1e3:7.3f} ms   inner ring {w_i:6.0f} rad/s   cage {w_c:6.1f} rad/s "
-                           f"(slip {slip:6.2%})")
-        self.trail.set_data(trail[:, 0], trail[:, 1])
-        self.dot.set_data([trail[-1, 0]], [trail[-1, 1]])
-
-
-def auto_scale(forces: np.ndarray, length_mm: float) -> tuple[float, float]:
-    """(mm per N, reference force in N): the largest force of the frames is drawn length_mm long."""
-    f_max = float(np.max(forces)) if forces.size else 0.0
-    if not (f_max > 0.0 and math.isfinite(f_max)):
-        return 0.0, 1.0
-    ref = float(f"{f_max:.2g}")
-    return length_mm / f_max, ref
-
-
-# ------------------------------------------------------------------------------------- main
 def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     from vpocket_crb.models.params.defaults import case_folder
@@ -426,29 +72,6 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     return ap.parse_args(argv)
 
 
-def window_indices(t: np.ndarray, t0: float | None, t1: float | None) -> np.ndarray:
-    """Indices of the samples within [t0, t1] (default: the whole record); raises RunError if none."""
-    lo = t[0] if t0 is None else t0
-    hi = t[-1] if t1 is None else t1
-    if not (math.isfinite(lo) and math.isfinite(hi)) or hi < lo:
-        raise RunError(f"--t0/--t1: empty window [{lo}, {hi}]")
-    idx = np.flatnonzero((t >= lo - 1e-12) & (t <= hi + 1e-12))
-    if len(idx) == 0:
-        raise RunError(f"no samples in the window [{lo:g}, {hi:g}] s (the run covers {t[0]:g} .. {t[-1]:g} s)")
-    return idx
-
-
-def select_frames(idx: np.ndarray, frames: int) -> np.ndarray:
-    """``frames`` evenly spaced samples of the window (first and last included), or all of them when
-    the window holds fewer samples (a note goes to stderr)."""
-    if frames >= len(idx):
-        if frames > len(idx):
-            print(f"{PROG}: note: the window holds {len(idx)} samples, so {len(idx)} frames instead of "
-                  f"{frames}", file=sys.stderr)
-        return idx
-    pick = np.round(np.linspace(0, len(idx) - 1, frames)).astype(int)  # distinct: the step is >= 1
-    return idx[pick]
-
 
 #: Upper ends of the drawing options: frames of one animation, frames per second, resolution (a 600 dpi
 #: frame of the 7.5 in figure is 4500 pixels wide), exaggeration of the radial gaps (1000 x 25 um
@@ -458,67 +81,29 @@ MAX_FRAMES, MAX_FPS, MAX_DPI, MAX_EXAGGERATE = 10_000, 100.0, 600, 1000.0
 
 def check_options(a: argparse.Namespace) -> None:
     if not 1 <= a.frames <= MAX_FRAMES:
-        raise RunError(f"--frames must lie in [1, {MAX_FRAMES}], got {a.frames}")
+        raise ParameterError(f"--frames must lie in [1, {MAX_FRAMES}], got {a.frames}")
     if not (math.isfinite(a.fps) and 0 < a.fps <= MAX_FPS):
-        raise RunError(f"--fps must lie in (0, {MAX_FPS:g}], got {a.fps}")
+        raise ParameterError(f"--fps must lie in (0, {MAX_FPS:g}], got {a.fps}")
     if not (math.isfinite(a.exaggerate) and 1.0 <= a.exaggerate <= MAX_EXAGGERATE):
-        raise RunError(f"--exaggerate must lie in [1, {MAX_EXAGGERATE:g}], got {a.exaggerate}")
+        raise ParameterError(f"--exaggerate must lie in [1, {MAX_EXAGGERATE:g}], got {a.exaggerate}")
     if a.dpi > MAX_DPI:
-        raise RunError(f"--dpi must be at most {MAX_DPI}, got {a.dpi}")
+        raise ParameterError(f"--dpi must be at most {MAX_DPI}, got {a.dpi}")
     for name in ("raceway_scale", "pocket_scale"):
         v = getattr(a, name)
         if v is not None and not (v > 0 and math.isfinite(v)):
-            raise RunError(f"--{name.replace('_', '-')} must be > 0, got {v}")
+            raise ParameterError(f"--{name.replace('_', '-')} must be > 0, got {v}")
     if a.dpi < 20:
-        raise RunError(f"--dpi must be >= 20, got {a.dpi}")
+        raise ParameterError(f"--dpi must be >= 20, got {a.dpi}")
     if a.out is not None:
         suffix = a.out.suffix.lower()
         if suffix not in (".gif", ".mp4"):
-            raise RunError(f"--out must end in .gif or .mp4, got {a.out}")
+            raise ParameterError(f"--out must end in .gif or .mp4, got {a.out}")
         if suffix == ".mp4" and not manimation.writers.is_available("ffmpeg"):
-            raise RunError("--out .mp4 needs ffmpeg, which is not installed here; write a .gif instead")
+            raise ParameterError("--out .mp4 needs ffmpeg, which is not installed here; write a .gif instead")
     if a.still is not None:
         fmts = FigureCanvasBase.get_supported_filetypes()
         if a.still.suffix.lower().lstrip(".") not in fmts:
-            raise RunError(f"--still: unsupported image type {a.still.suffix!r} (use .png)")
-
-
-def render(a: argparse.Namespace, summary: dict[str, Any], arr: dict[str, np.ndarray], geo: Geometry) -> list[Path]:
-    """Write the animation and/or the still; returns the files written."""
-    idx = window_indices(arr["t"], a.t0, a.t1)
-    frames = select_frames(idx, a.frames) if a.out is not None else idx[-1:]  # a still: the last sample
-    states = [frame_state(geo, arr, int(i), a.exaggerate) for i in frames]
-    scales, refs = {}, {}
-    for kind, default_len, given in (("raceway", 12.0, a.raceway_scale), ("pocket", 10.0, a.pocket_scale)):
-        mags = np.concatenate([np.hypot(s.arrows[kind][1][:, 0], s.arrows[kind][1][:, 1]) for s in states])
-        scale, ref = auto_scale(mags, default_len)
-        if given is not None:
-            scale = given
-        scales[kind], refs[kind] = scale, ref
-    cage_um = np.array([s.cage_rel_um for s in states])
-    written: list[Path] = []
-    drawing = BearingDrawing(geo, a.exaggerate, scales, refs, summary)
-    with contextlib.ExitStack() as stack:  # each file written beside its target, renamed only if all succeed
-        if a.out is not None:
-            tmp = stack.enter_context(atomic_path(a.out))
-            if a.out.suffix.lower() == ".gif":
-                writer: Any = manimation.PillowWriter(fps=a.fps)
-            else:
-                writer = manimation.FFMpegWriter(fps=a.fps)
-            with writer.saving(drawing.fig, str(tmp), a.dpi):
-                for j, s in enumerate(states):
-                    drawing.update(s, cage_um[: j + 1])
-                    writer.grab_frame()
-            written.append(a.out)
-        if a.still is not None:
-            tmp = stack.enter_context(atomic_path(a.still))
-            drawing.update(states[-1], cage_um)
-            drawing.fig.savefig(tmp, dpi=max(a.dpi, 120), format=a.still.suffix.lower().lstrip("."))
-            written.append(a.still)
-    for f in written:  # inside an output folder of this program: it belongs to that output now
-        next((d for d in f.resolve().parents if add_to_manifest(d, [f])), None)
-        plt.close(drawing.fig)
-    return written
+            raise ParameterError(f"--still: unsupported image type {a.still.suffix!r} (use .png)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -528,9 +113,9 @@ def main(argv: list[str] | None = None) -> int:
         summary, arr, geo = load_run(a.run)
         if a.out is None and a.still is None:
             a.out = a.run / "animation.gif"
-        window_indices(arr["t"], a.t0, a.t1)  # window errors before anything is written
+        idx = window_indices(arr["t"], a.t0, a.t1)  # window errors before anything is written
         check_outputs(a)
-    except (RunError, OutputPathError) as exc:
+    except ParameterError as exc:  # a bad option, an unusable run folder or output path
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     bad = summary.get("failed") or summary.get("diverged")
@@ -542,13 +127,16 @@ def main(argv: list[str] | None = None) -> int:
             for target, option in ((a.out, "--out"), (a.still, "--still")):
                 if target is not None:
                     stack.enter_context(output_lock(target, option))
-            written = render(a, summary, arr, geo)
+            if a.out is not None and a.frames > len(idx):
+                print(f"{PROG}: note: the window holds {len(idx)} samples, so {len(idx)} frames instead of "
+                      f"{a.frames}", file=sys.stderr)
+            written = render(summary, arr, geo, out=a.out, still=a.still, frames=a.frames, fps=a.fps, dpi=a.dpi,
+                             exaggerate=a.exaggerate, t0=a.t0, t1=a.t1, raceway_scale=a.raceway_scale,
+                             pocket_scale=a.pocket_scale)
     except OutputPathError as exc:  # another animate writing the same file
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        import os
-
         if os.environ.get("VPOCKET_CRB_TRACEBACK"):
             raise
         print(f"{PROG}: drawing failed: {type(exc).__name__}: {exc}; nothing was written", file=sys.stderr)
@@ -563,10 +151,10 @@ def check_outputs(a: argparse.Namespace) -> None:
     folder); never the same file twice, never a file of the run."""
     targets = [(t, o) for t, o in ((a.out, "--out"), (a.still, "--still")) if t is not None]
     if len(targets) == 2 and targets[0][0].resolve() == targets[1][0].resolve():
-        raise RunError("--out and --still name the same file")
+        raise ParameterError("--out and --still name the same file")
     for target, option in targets:
         if target.resolve() in {(a.run / f).resolve() for f in ("summary.json", "timeseries.npz")}:
-            raise RunError(f"{option} {target} is a file of the run itself")
+            raise ParameterError(f"{option} {target} is a file of the run itself")
         check_output_file(target, option)
 
 
