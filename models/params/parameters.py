@@ -103,6 +103,19 @@ class Material:
     poisson_ratio: float = field(metadata={"unit": "-", "source": "Table 2"})
 
     def check(self, prefix: str) -> None:
+        """Check the values of this material.
+
+        Parameters
+        ----------
+        prefix : str
+            Parameter path the error message names, e.g. ``"materials.cage"``.
+
+        Raises
+        ------
+        ParameterError
+            If the density / (kg/m^3) or Young's modulus / Pa is not a finite number > 0, or Poisson's
+            ratio / (-) is not in (0, 0.5).
+        """
         _positive(f"{prefix}.density", self.density)
         _positive(f"{prefix}.youngs_modulus", self.youngs_modulus)
         _in_open(f"{prefix}.poisson_ratio", self.poisson_ratio, 0.0, 0.5)
@@ -413,6 +426,23 @@ class BearingParams:
         """Return a copy with whole groups, or ``group__field`` values, replaced.
 
         ``p.replace(pocket__alpha_deg=50, operating__radial_load=900)``
+
+        Parameters
+        ----------
+        **groups : Any
+            Either a group name (``geometry``, ``materials``, ``lubricant``, ``pocket``, ``guide``,
+            ``raceway``, ``damping``, ``operating``) with a new group instance, or ``group__field`` with a
+            new value in the field's SI unit (see the field's metadata).
+
+        Returns
+        -------
+        BearingParams
+            The new, checked parameter set; ``self`` is unchanged.
+
+        Raises
+        ------
+        ParameterError
+            If a group or field is unknown, or the new values fail a group's or the bearing's checks.
         """
         new: dict[str, Any] = {}
         for key, value in groups.items():
@@ -432,10 +462,36 @@ class BearingParams:
         return dataclasses.replace(self, **new)
 
     def to_dict(self) -> dict[str, Any]:
+        """The parameters as nested plain dictionaries.
+
+        Returns
+        -------
+        dict of str to Any
+            ``{group: {field: value}}`` with every value in SI units (``materials`` holds one more level,
+            ``{component: {field: value}}``); the inverse of ``from_dict``.
+        """
         return dataclasses.asdict(self)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> BearingParams:
+        """Build the parameters from nested dictionaries (the layout of a parameter TOML file).
+
+        Parameters
+        ----------
+        data : dict of str to Any
+            ``{group: {field: value}}`` in SI units; groups and fields not given keep their defaults, a
+            ``materials`` component given in part keeps its other default values.
+
+        Returns
+        -------
+        BearingParams
+            The checked parameter set.
+
+        Raises
+        ------
+        ParameterError
+            If a group or field is unknown, a group is not a table, or a value fails the checks.
+        """
         kwargs: dict[str, Any] = {}
         for grp, sub in data.items():
             if grp not in _GROUPS:
@@ -447,7 +503,20 @@ class BearingParams:
 
 
 def max_rollers(pitch_diameter: float, pocket_width: float) -> int:
-    """Largest roller count whose pockets (chord > pocket_width) fit on the pitch circle."""
+    """Largest roller count whose pockets (chord > pocket_width) fit on the pitch circle.
+
+    Parameters
+    ----------
+    pitch_diameter : float
+        Diameter of the circle the pockets sit on / m.
+    pocket_width : float
+        Width a pocket needs on that circle (roller diameter plus twice the pocket clearance) / m.
+
+    Returns
+    -------
+    int
+        Largest number of equally spaced pockets whose chord exceeds ``pocket_width``; 0 if none fits.
+    """
     if pocket_width >= pitch_diameter:
         return 0
     return max(int(math.ceil(math.pi / math.asin(pocket_width / pitch_diameter))) - 1, 0)
@@ -479,7 +548,23 @@ def _build(cls: type, data: dict[str, Any], prefix: str) -> Any:
 # -- TOML ---------------------------------------------------------------------------
 def read_toml(path: str | Path) -> dict[str, Any]:
     """The tables of a parameter file, read once for every reader of it (parameters, ``[run]``,
-    ``[thermal]``); a file that is unreadable, not UTF-8 or not TOML raises ParameterError naming it."""
+    ``[thermal]``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+
+    Returns
+    -------
+    dict of str to Any
+        The file's tables as read by ``tomllib`` (values as written in the file, no checks).
+
+    Raises
+    ------
+    ParameterError
+        If the file is unreadable, not UTF-8 or not valid TOML; the message names the file.
+    """
     try:
         with open(path, "rb") as fh:
             return tomllib.load(fh)
@@ -492,7 +577,25 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 def load_toml(path: str | Path) -> BearingParams:
-    """Read a parameter file; keys not given keep their defaults, unknown keys are errors."""
+    """Read a parameter file; keys not given keep their defaults, unknown keys are errors.
+
+    The ``[run]`` and ``[thermal]`` tables are skipped (they are read by their own readers).
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file, values in SI units.
+
+    Returns
+    -------
+    BearingParams
+        The checked parameter set.
+
+    Raises
+    ------
+    ParameterError
+        If the file cannot be read as TOML, a key is unknown or a value fails the checks.
+    """
     data = read_toml(path)
     data.pop("run", None)  # run options, not parameters: read by models.params.defaults.load_run_table
     data.pop("thermal", None)  # the thermal network's table, read by models.thermal.network.load_thermal_toml
@@ -504,7 +607,18 @@ def _drop_none(d: dict[str, Any]) -> dict[str, Any]:
 
 
 def dumps_toml(params: BearingParams) -> str:
-    """The parameters as TOML text (SI units); ``None`` values (derived defaults) are omitted."""
+    """The parameters as TOML text (SI units); ``None`` values (derived defaults) are omitted.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The parameter set to write.
+
+    Returns
+    -------
+    str
+        TOML text with a header comment, readable back by ``load_toml``.
+    """
     import tomli_w
 
     return "# vpocket-crb bearing parameters, SI units (m, kg, s, N, Pa)\n\n" + tomli_w.dumps(
@@ -512,6 +626,15 @@ def dumps_toml(params: BearingParams) -> str:
 
 
 def save_toml(params: BearingParams, path: str | Path) -> None:
+    """Write the parameters as a TOML file (SI units), atomically.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The parameter set to write.
+    path : str or Path
+        Target file; written through a temporary file and renamed, so a reader never sees half a file.
+    """
     from vpocket_crb.models.output.safe_io import atomic_write_text
 
     atomic_write_text(path, dumps_toml(params))
