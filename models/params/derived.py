@@ -124,6 +124,12 @@ def reynolds_viscosity(lub: Lubricant, temperature_C: float) -> float:
 def viscosity_at(p: BearingParams) -> float:
     """Reynolds' viscosity-temperature law (:func:`reynolds_viscosity`) at the lubricant's temperature.
 
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing; its ``lubricant`` group gives the viscosity / (Pa s) at the reference temperature /
+        degC, the temperature coefficient / (1/degC) and the operating temperature / degC.
+
     Returns
     -------
     float
@@ -144,7 +150,28 @@ def dowson_higginson_min_film(radius_x: float, entrainment_speed: float, load_pe
                               viscosity: float, pressure_viscosity: float, e_star: float) -> float:
     """Minimum EHL film thickness of a line contact (Dowson & Higginson 1977):
     h_min / R = 2.65 U^0.7 G^0.54 W^-0.13, U = eta0 u / (E' R), G = alpha E', W = w / (E' R),
-    with E' = 2 E* and u the mean (entrainment) speed."""
+    with E' = 2 E* and u the mean (entrainment) speed.
+
+    Parameters
+    ----------
+    radius_x : float
+        Reduced radius of curvature of the contact in the rolling direction / m.
+    entrainment_speed : float
+        Mean (entrainment) speed of the two surfaces / (m/s); its sign is ignored.
+    load_per_length : float
+        Contact load per unit length / (N/m); values below 1e-12 N/m are taken as 1e-12 N/m.
+    viscosity : float
+        Dynamic viscosity at the inlet / (Pa s).
+    pressure_viscosity : float
+        Barus pressure-viscosity coefficient alpha / (1/Pa).
+    e_star : float
+        Contact modulus E* / Pa (E' = 2 E*).
+
+    Returns
+    -------
+    float
+        Minimum film thickness h_min / m.
+    """
     e_prime = 2.0 * e_star
     u_dimless = viscosity * abs(entrainment_speed) / (e_prime * radius_x)
     g_dimless = pressure_viscosity * e_prime
@@ -227,6 +254,13 @@ class Derived:
         "unit": "rad", "formula": "asin((d_m/2 - r_i,cage) / (r + sigma)): arc pocket span inwards"})
 
     def to_dict(self) -> dict[str, float]:
+        """The derived quantities as a plain dictionary.
+
+        Returns
+        -------
+        dict of str to float
+            ``{field: value}``, SI units (each field's unit in its metadata).
+        """
         return asdict(self)
 
 

@@ -25,6 +25,34 @@ from vpocket_crb.models.run.provenance import provenance
 
 def make_model(params: BearingParams, engine: str, step: float, record_period: float,
                speed_fraction: float = 1.0, q0: np.ndarray | None = None, v0: np.ndarray | None = None) -> Any:
+    """Build one of the two engines for a parameter set, not yet run.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing and its operating point (SI).
+    engine : {"exudyn", "ode"}
+        The Exudyn model or the hand-written ODE twin.
+    step : float
+        Fixed RK4 step / s.
+    record_period : float
+        Recording period / s.
+    speed_fraction : float
+        Without ``q0``/``v0``: initial roller and cage speeds as a fraction / - of the epicyclic ones.
+    q0, v0 : ndarray, optional
+        Initial absolute coordinates (m, rad) and velocities (m/s, rad/s); both given, they replace
+        the quasi-static start.
+
+    Returns
+    -------
+    ExudynBearing or OdeBearing
+        The assembled model.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``engine``.
+    """
     if engine == "exudyn":
         from vpocket_crb.models.engines.exudyn_model import ExudynBearing
         return ExudynBearing(params, step=step, record_period=record_period, speed_fraction=speed_fraction,
@@ -191,10 +219,37 @@ def write_outputs(out: str | Path, summary: dict[str, Any], arr: dict[str, np.nd
     rules; OutputPathError otherwise, before anything is written).  Everything is written
     into a temporary sibling that then takes ``out``'s place in one rename, with a manifest
     listing the files; an earlier output is removed only after that.  summary.json is
-    strict JSON (null where a value does not exist).  ``sensor_dir``: a folder of sensor files
-    written during the run (``run_case(sensor_dir=...)``), moved to ``out/sensors``.  ``extra(folder)``
-    writes further files into the same folder before it takes ``out``'s place (e.g. the thermal
-    network's), so that they are part of the one atomic output and its manifest."""
+    strict JSON (null where a value does not exist).
+
+    Parameters
+    ----------
+    out : str or Path
+        The output folder.
+    summary : dict of str to Any
+        The run's summary (``run_case``'s first result; SI units, powers / W).
+    arr : dict of str to ndarray
+        The recording (``run_case``'s second result: ``t`` / s, ``q``, ``qd``, ``acc``, ``rec``, ``grec``).
+    params : BearingParams
+        The parameters of the run (SI).
+    plots : bool
+        Also write the case's figures.
+    sensor_dir : str or Path, optional
+        A folder of sensor files written during the run (``run_case(sensor_dir=...)``), moved to
+        ``out/sensors``.
+    extra : callable, optional
+        ``extra(folder)`` writes further files into the same folder before it takes ``out``'s place
+        (e.g. the thermal network's), so that they are part of the one atomic output and its manifest.
+
+    Returns
+    -------
+    Path
+        The output folder as checked.
+
+    Raises
+    ------
+    OutputPathError
+        If ``out`` is neither new, empty nor an earlier output of this program; nothing is written.
+    """
     from vpocket_crb.models.output.safe_io import replace_folder, strict_json
 
     def fill(tmp: Path) -> None:
@@ -225,8 +280,20 @@ def write_outputs(out: str | Path, summary: dict[str, Any], arr: dict[str, np.nd
 
 
 def holds_good_result(out: str | Path) -> bool:
-    """True when ``out`` is an earlier output of this program whose summary reports neither a
-    divergence nor a failed self-check (a failed run must not replace it)."""
+    """Whether ``out`` holds an earlier good result (a failed run must not replace it).
+
+    Parameters
+    ----------
+    out : str or Path
+        An output folder.
+
+    Returns
+    -------
+    bool
+        True when ``out`` is an earlier output of this program (it has a manifest) whose summary.json
+        reports neither a divergence nor a failed self-check; False otherwise, also when summary.json
+        is missing or unreadable.
+    """
     import json
 
     from vpocket_crb.models.output.safe_io import read_manifest

@@ -69,7 +69,26 @@ class BalancedStart:
 
 
 def set_angular_momentum(y: np.ndarray, d: Derived, z: int) -> float:
-    """Angular momentum about the bearing axis of rollers and cage (y = [q, v, ...])."""
+    """Angular momentum about the bearing axis of rollers and cage (y = [q, v, ...]).
+
+    Orbit (m (x v_y - y v_x)) plus spin (J omega) of every roller and of the cage; the inner ring
+    is not included.
+
+    Parameters
+    ----------
+    y : ndarray
+        ODE state: coordinates (x / m, y / m, angle / rad) then velocities (m/s, rad/s) of the
+        inner ring, the ``z`` rollers and the cage, 3 each; further entries are ignored.
+    d : Derived
+        Derived data: roller and cage masses / kg and inertias / (kg m^2).
+    z : int
+        Number of rollers.
+
+    Returns
+    -------
+    float
+        Angular momentum / (kg m^2/s) = (N m s).
+    """
     n = 3 * (z + 2)
     q, v = y[:n].reshape(z + 2, 3), y[n:2 * n].reshape(z + 2, 3)
     m = np.array([d.roller_mass_kg] * z + [d.cage_mass_kg])
@@ -79,7 +98,20 @@ def set_angular_momentum(y: np.ndarray, d: Derived, z: int) -> float:
 
 
 def set_cage_speed(y: np.ndarray, z: int) -> float:
-    """The cage speed, rad/s, of a state y = [q, v, ...]."""
+    """The cage speed of a state y = [q, v, ...].
+
+    Parameters
+    ----------
+    y : ndarray
+        ODE state as in ``set_angular_momentum``.
+    z : int
+        Number of rollers.
+
+    Returns
+    -------
+    float
+        Cage angular velocity / (rad/s).
+    """
     return float(y[3 * (z + 2) + 3 * (z + 1) + 2])
 
 
@@ -139,7 +171,22 @@ def _burst(model: OdeBearing, y0: np.ndarray, duration: float, settle: float, sa
 
 
 def implied_speed_error(torque: float, slope: float, speed: float) -> float:
-    """Relative cage speed error |T / (dT/dw)| / w of a state whose net torque is T."""
+    """Relative cage speed error |T / (dT/dw)| / w of a state whose net torque is T.
+
+    Parameters
+    ----------
+    torque : float
+        Net torque T on cage and rollers / (N m).
+    slope : float
+        Torque-speed slope -dT/dw of the balance / (N m s); must be > 0.
+    speed : float
+        Cage speed w / (rad/s); must be > 0.
+
+    Returns
+    -------
+    float
+        The relative speed error / -; ``inf`` when ``slope`` or ``speed`` is not > 0.
+    """
     if not (slope > 0.0 and speed > 0.0):
         return math.inf
     return abs(torque) / slope / speed
@@ -148,7 +195,34 @@ def implied_speed_error(torque: float, slope: float, speed: float) -> float:
 def start_speed_error(params: BearingParams, q0: np.ndarray, v0: np.ndarray, slope: float,
                       step: float = 4.0e-6, duration: float = 0.06, settle: float = 0.015) -> float:
     """The acceptance test on its own: relative cage speed error implied by the net torque of a
-    burst from (q0, v0) and the torque-speed slope ``slope`` (N m s) of the balance."""
+    burst from (q0, v0) and the torque-speed slope of the balance.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The operating point (SI).
+    q0, v0 : ndarray
+        Absolute start coordinates (m, rad) and velocities (m/s, rad/s).
+    slope : float
+        Torque-speed slope -dT/dw of the balance / (N m s).
+    step : float
+        RK4 step of the ODE model / s.
+    duration : float
+        Duration of the burst / s.
+    settle : float
+        Part of the burst / s before the torque fit.
+
+    Returns
+    -------
+    float
+        Relative cage speed error / - (``implied_speed_error`` of the burst's torque and mean cage
+        speed).
+
+    Raises
+    ------
+    OdeDivergenceError
+        If the burst diverges.
+    """
     from vpocket_crb.models.engines.ode_model import OdeBearing
 
     model = OdeBearing(params, step=step, q0=q0, v0=v0)
