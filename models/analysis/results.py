@@ -38,7 +38,27 @@ class StableWindow:
 
 
 def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i1: int) -> tuple[float, float]:
-    """(mean total dissipated power, mean cage speed) over samples i0..i1."""
+    """(mean total dissipated power, mean cage speed) over samples i0..i1.
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    acc : ndarray
+        Energy accumulators / J, shape (n, n_acc): column 0 the drive work, columns 1-5 the dissipation
+        per component (``COMPONENTS`` order), then the time integrals of eqs. 14-17 (``PAPER_ACC``).
+    theta_c : ndarray
+        Cage angle / rad at the samples, shape (n,).
+    i0, i1 : int
+        First and last sample of the window.
+
+    Returns
+    -------
+    power : float
+        Mean total dissipated power / W; NaN for an empty window (t[i1] <= t[i0]).
+    cage_speed : float
+        Mean cage speed / (rad/s); NaN for an empty window.
+    """
     dt = t[i1] - t[i0]
     if dt <= 0:
         return math.nan, math.nan
@@ -48,8 +68,26 @@ def window_means(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, i0: int, i
 
 def window_power_means(t: np.ndarray, acc: np.ndarray, i0: int, i1: int
                        ) -> tuple[dict[str, float], dict[str, float]]:
-    """(dissipated power, eqs. 14-18 power) per component and total over samples i0..i1, W:
-    exact window means of the accumulated energies, (E(t1) - E(t0)) / (t1 - t0)."""
+    """(dissipated power, eqs. 14-18 power) per component and total over samples i0..i1:
+    exact window means of the accumulated energies, (E(t1) - E(t0)) / (t1 - t0).
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    acc : ndarray
+        Energy accumulators / J, shape (n, n_acc): column 0 the drive work, columns 1-5 the dissipation
+        per component (``COMPONENTS`` order), then the time integrals of eqs. 14-17 (``PAPER_ACC``).
+    i0, i1 : int
+        First and last sample of the window.
+
+    Returns
+    -------
+    dissipated : dict of str to float
+        Mean dissipated power / W per component of ``COMPONENTS`` and ``total``.
+    paper : dict of str to float
+        Mean power / W of eqs. 14-17 per component and their sum ``total`` (eq. 18).
+    """
     dt = t[i1] - t[i0]
     diss = {name: float((acc[i1, k + 1] - acc[i0, k + 1]) / dt) for k, name in enumerate(COMPONENTS)}
     diss["total"] = float(sum(diss.values()))
@@ -63,13 +101,55 @@ def detect_stable_window(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, to
     """The stable stage: from the MSER-5 end of the transient (not before ``min_start`` / s) to the
     end of the run, converged when neither the total dissipated power nor the cage speed drifts
     across it and their drift-covering standard errors are below ``tol`` of the means
-    (models.analysis.stable_stage.analyse)."""
+    (``models.analysis.stable_stage.analyse``).
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    acc : ndarray
+        Energy accumulators / J, shape (n, n_acc): column 0 the drive work, columns 1-5 the dissipation
+        per component (``COMPONENTS`` order), then the time integrals of eqs. 14-17 (``PAPER_ACC``).
+    theta_c : ndarray
+        Cage angle / rad at the samples, shape (n,).
+    tol : float
+        Relative tolerance / - of the standard errors.
+    min_window : float
+        Shortest stable window / s.
+    min_start : float
+        Earliest start / s of the window.
+
+    Returns
+    -------
+    StableWindow
+        Start and end time / s and sample indices of the window, whether it converged, the criterion
+        as text and the statistics behind it.
+    """
     s = analyse(t, acc, theta_c, tol=tol, min_window=min_window, min_start=min_start)
     return StableWindow(s.t0, s.t1, s.i0, s.i1, s.converged,
                         CRITERION.format(min_window=f"{min_window * 1e3:g}", tol=tol), s)
 
 
 def kinetic_energy(q: np.ndarray, qd: np.ndarray, d: Derived, z: int) -> np.ndarray:
+    """Kinetic energy of inner ring, rollers and cage at each sample (translation and rotation).
+
+    Parameters
+    ----------
+    q : ndarray
+        Coordinates (m, rad), shape (n, 3 (z + 2)); not used (the energy depends on the velocities).
+    qd : ndarray
+        Velocities (x, y / (m/s), angle / (rad/s) per body: inner ring, z rollers, cage),
+        shape (n, 3 (z + 2)).
+    d : Derived
+        Derived data: masses / kg and inertias / (kg m^2).
+    z : int
+        Number of rollers.
+
+    Returns
+    -------
+    ndarray
+        Kinetic energy / J, shape (n,).
+    """
     m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
     inertia = np.array([d.inner_ring_inertia_kg_m2] + [d.roller_inertia_kg_m2] * z + [d.cage_inertia_kg_m2])
     v = qd.reshape(qd.shape[0], z + 2, 3)
@@ -77,14 +157,51 @@ def kinetic_energy(q: np.ndarray, qd: np.ndarray, d: Derived, z: int) -> np.ndar
 
 
 def potential_energy(q: np.ndarray, p: BearingParams, d: Derived, z: int) -> np.ndarray:
-    """Gravity on every body and the radial load (a constant force -W e_y on the inner ring)."""
+    """Gravity on every body and the radial load (a constant force -W e_y on the inner ring).
+
+    Parameters
+    ----------
+    q : ndarray
+        Coordinates (x, y / m, angle / rad per body: inner ring, z rollers, cage), shape (n, 3 (z + 2)).
+    p : BearingParams
+        The parameters: gravity / (m/s^2) and radial load / N.
+    d : Derived
+        Derived data: masses / kg.
+    z : int
+        Number of rollers.
+
+    Returns
+    -------
+    ndarray
+        Potential energy / J, shape (n,), relative to y = 0.
+    """
     m = np.array([d.inner_ring_mass_kg] + [d.roller_mass_kg] * z + [d.cage_mass_kg])
     y = q.reshape(q.shape[0], z + 2, 3)[..., 1]
     return p.operating.gravity * (y @ m) + p.operating.radial_load * y[:, 0]
 
 
 def energy_audit(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, i0: int, i1: int) -> dict[str, float]:
-    """Drive work = dissipation + change of kinetic, elastic and potential energy, over i0..i1."""
+    """Drive work = dissipation + change of kinetic, elastic and potential energy, over i0..i1.
+
+    Parameters
+    ----------
+    arr : dict of str to ndarray
+        The recording: ``t`` / s, ``q`` (m, rad), ``qd`` (m/s, rad/s), ``acc`` / J, ``rec`` and ``grec``
+        (per-roller and global contact records, columns named in ``contact_callbacks.bearing_forces``).
+    p : BearingParams
+        The parameters of the run (SI).
+    d : Derived
+        Their derived data.
+    i0, i1 : int
+        First and last sample of the window.
+
+    Returns
+    -------
+    dict of str to float
+        ``drive_work_J``, ``dissipated_J``, ``delta_kinetic_J``, ``delta_potential_J``,
+        ``delta_elastic_J``, ``residual_J`` (drive work less the rest) / J and ``relative_residual`` / -
+        (residual over the larger of drive work and dissipation).
+    """
     z = p.geometry.n_rollers
     q, qd, acc, grec = arr["q"], arr["qd"], arr["acc"], arr["grec"]
     ke = kinetic_energy(q[[i0, i1]], qd[[i0, i1]], d, z)
@@ -104,9 +221,26 @@ def paper_power_series(arr: dict[str, np.ndarray], p: BearingParams, d: Derived)
     means use the accumulated integrals, ``PAPER_ACC``, which a test compares with these).
 
     (14) pocket: sum over rollers and walls of 1/2 D_r |omega_m| |T_n| (omega_m the roller's
-         spin, as printed); (15) raceways: sum |T_N V_N| with the sliding speed V_N;
+    spin, as printed); (15) raceways: sum |T_N V_N| with the sliding speed V_N;
     (16) churning, restored: sum 1/2 rho_e C_D D l |v|^3; (17) guide: 1/2 D_b |F_friction|
-    |omega_b - omega_ring| with the land friction mu F_b; (18) their sum."""
+    |omega_b - omega_ring| with the land friction mu F_b; (18) their sum.
+
+    Parameters
+    ----------
+    arr : dict of str to ndarray
+        The recording: ``t`` / s, ``q`` (m, rad), ``qd`` (m/s, rad/s), ``acc`` / J, ``rec`` and ``grec``
+        (per-roller and global contact records, columns named in ``contact_callbacks.bearing_forces``).
+    p : BearingParams
+        The parameters of the run (SI).
+    d : Derived
+        Their derived data (guide land diameter / m).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Power / W at each sample, shape (n,): ``pocket``, ``raceway_inner``, ``raceway_outer``,
+        ``churning``, ``cage_guide`` and ``total``.
+    """
     z = p.geometry.n_rollers
     rec = arr["rec"].astype(float)
     qd = arr["qd"].reshape(len(arr["t"]), z + 2, 3)
@@ -125,7 +259,32 @@ def paper_power_series(arr: dict[str, np.ndarray], p: BearingParams, d: Derived)
 
 def summarise(arr: dict[str, np.ndarray], p: BearingParams, d: Derived, window: StableWindow,
               steps: int, step: float, wall: float) -> dict[str, Any]:
-    """The summary.json content (see README / docs/model.md for the keys)."""
+    """The summary.json content (see README / docs/model.md for the keys).
+
+    Parameters
+    ----------
+    arr : dict of str to ndarray
+        The recording: ``t`` / s, ``q`` (m, rad), ``qd`` (m/s, rad/s), ``acc`` / J, ``rec`` and ``grec``
+        (per-roller and global contact records, columns named in ``contact_callbacks.bearing_forces``).
+    p : BearingParams
+        The parameters of the run (SI).
+    d : Derived
+        Their derived data.
+    window : StableWindow
+        The stable stage the means are taken over.
+    steps : int
+        Number of integration steps taken.
+    step : float
+        Integration step / s.
+    wall : float
+        Wall-clock time of the run / s.
+
+    Returns
+    -------
+    dict of str to Any
+        JSON-ready results: inputs and derived data, the window / s, powers / W with their standard
+        errors, cage speed / (rad/s) and slip / -, forces / N, the energy audit, step counts and times / s.
+    """
     z = p.geometry.n_rollers
     t, acc = arr["t"], arr["acc"]
     i0, i1 = window.i0, window.i1
