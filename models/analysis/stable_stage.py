@@ -49,7 +49,20 @@ DISSIPATION = slice(1, 6)  # accumulator columns of the dissipation per componen
 
 def batch_means(y: np.ndarray, size: int) -> np.ndarray:
     """Means of consecutive non-overlapping batches of ``size`` observations (a remainder at the
-    end is dropped)."""
+    end is dropped).
+
+    Parameters
+    ----------
+    y : ndarray
+        Observations, shape (n,) (any unit).
+    size : int
+        Observations per batch.
+
+    Returns
+    -------
+    ndarray
+        The n // size batch means, unit of y.
+    """
     y = np.asarray(y, dtype=float)
     k = len(y) // size
     return y[:k * size].reshape(k, size).mean(axis=1)
@@ -57,7 +70,18 @@ def batch_means(y: np.ndarray, size: int) -> np.ndarray:
 
 def mser_statistic(z: np.ndarray) -> np.ndarray:
     """MSER statistic for every truncation point d = 0 .. k-1 of the series z:
-    ``sum_{i>=d} (z_i - zbar_d)^2 / (k - d)^2`` with zbar_d the mean of z[d:]."""
+    ``sum_{i>=d} (z_i - zbar_d)^2 / (k - d)^2`` with zbar_d the mean of z[d:].
+
+    Parameters
+    ----------
+    z : ndarray
+        Series (batch means), shape (k,) (any unit).
+
+    Returns
+    -------
+    ndarray
+        The statistic for d = 0 .. k-1, shape (k,), unit of z squared.
+    """
     z = np.asarray(z, dtype=float)
     k = len(z)
     m = np.arange(k, 0, -1, dtype=float)  # k - d
@@ -71,7 +95,22 @@ def mser_truncation(y: np.ndarray, batch: int = MSER_BATCH) -> tuple[int, bool]:
     """MSER-``batch`` truncation point of the observations y: (index of the first observation
     kept, True when the minimiser over the first half of the batches lies inside it, i.e. the
     transient is seen to end; a minimiser at the half-way point means the run is too short).
-    Fewer than 4 batches: (0, False)."""
+    Fewer than 4 batches: (0, False).
+
+    Parameters
+    ----------
+    y : ndarray
+        Observations, shape (n,) (any unit).
+    batch : int
+        Observations per batch.
+
+    Returns
+    -------
+    start : int
+        Index of the first observation kept.
+    seen : bool
+        The transient is seen to end.
+    """
     z = batch_means(y, batch)
     k = len(z)
     if k < 4:
@@ -83,7 +122,18 @@ def mser_truncation(y: np.ndarray, batch: int = MSER_BATCH) -> tuple[int, bool]:
 
 
 def autocovariance(x: np.ndarray) -> np.ndarray:
-    """Biased sample autocovariance gamma_j = (1/n) sum_i (x_i - xbar)(x_i+j - xbar), j = 0..n-1."""
+    """Biased sample autocovariance gamma_j = (1/n) sum_i (x_i - xbar)(x_i+j - xbar), j = 0..n-1.
+
+    Parameters
+    ----------
+    x : ndarray
+        Observations, shape (n,) (any unit).
+
+    Returns
+    -------
+    ndarray
+        gamma_0 .. gamma_n-1, shape (n,), unit of x squared.
+    """
     x = np.asarray(x, dtype=float)
     n = len(x)
     d = x - x.mean()
@@ -94,7 +144,22 @@ def autocovariance(x: np.ndarray) -> np.ndarray:
 def mean_and_se(y: np.ndarray) -> tuple[float, float, float]:
     """(mean, standard error, integrated autocorrelation time in observations) of the
     observations y, by Geyer's (1992) initial monotone sequence estimator.  The error of a
-    constant series is 0 with tau = 1; fewer than 4 observations give NaN."""
+    constant series is 0 with tau = 1; fewer than 4 observations give NaN.
+
+    Parameters
+    ----------
+    y : ndarray
+        Observations, shape (n,) (any unit).
+
+    Returns
+    -------
+    mean : float
+        Mean, unit of y (NaN without observations).
+    se : float
+        Standard error of the mean, unit of y.
+    tau : float
+        Integrated autocorrelation time / observations.
+    """
     y = np.asarray(y, dtype=float)
     n = len(y)
     if n < 4:
@@ -114,7 +179,20 @@ def mean_and_se(y: np.ndarray) -> tuple[float, float, float]:
 def batch_means_se(y: np.ndarray, n_batches: int = N_BATCHES) -> float:
     """Standard error of the mean of y by non-overlapping batch means: y is cut into
     ``n_batches`` equal batches (a remainder at the start is dropped) and
-    SE = s.d.(batch means) / sqrt(n_batches).  NaN for fewer observations than 2 per batch."""
+    SE = s.d.(batch means) / sqrt(n_batches).  NaN for fewer observations than 2 per batch.
+
+    Parameters
+    ----------
+    y : ndarray
+        Observations, shape (n,) (any unit).
+    n_batches : int
+        Number of batches.
+
+    Returns
+    -------
+    float
+        Standard error of the mean, unit of y.
+    """
     y = np.asarray(y, dtype=float)
     size = len(y) // n_batches
     if n_batches < 2 or size < 2:
@@ -132,7 +210,26 @@ def guarded_se(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> tuple[flo
     fast fluctuations, which batches of a twentieth of the window see.  When y spans fewer than
     ``min_effective`` autocorrelation times neither is trusted and the sample standard
     deviation of y, an upper bound of the standard error of a stationary series
-    (Var(mean) <= Var(y_i)), is returned if larger."""
+    (Var(mean) <= Var(y_i)), is returned if larger.
+
+    Parameters
+    ----------
+    y : ndarray
+        Observations, shape (n,) (any unit).
+    min_effective : float
+        Least number of autocorrelation times / - the observations must span.
+
+    Returns
+    -------
+    mean : float
+        Mean, unit of y.
+    se : float
+        Standard error of the mean, unit of y.
+    tau : float
+        Integrated autocorrelation time / observations.
+    bound_used : bool
+        The sample standard deviation bound was returned.
+    """
     m, se, tau = mean_and_se(y)
     bm = batch_means_se(y)
     if math.isfinite(bm):
@@ -166,7 +263,21 @@ def window_mean(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> WindowMe
     without bias by (D / 2)^2 - 3 s^2 (the fitted drift's own scatter removed, positive part) and
     added to the variance: ``se = sqrt(s^2 + max(0, D^2 / 4 - 3 s^2))``.  On a stationary series
     this leaves s unchanged unless |z_trend| > 1 (68 % of windows); a drift beyond its scatter is
-    covered by the error."""
+    covered by the error.
+
+    Parameters
+    ----------
+    y : ndarray
+        Evenly spaced observations, shape (n,) (any unit).
+    min_effective : float
+        Passed to ``guarded_se``.
+
+    Returns
+    -------
+    WindowMean
+        Mean, errors (unit of y), tau / observations, drift (unit of y) and ``z_trend`` / -; drift and
+        trend are NaN for fewer than 4 observations.
+    """
     y = np.asarray(y, dtype=float)
     n = len(y)
     m, s, tau, bound = guarded_se(y, min_effective)
@@ -186,14 +297,40 @@ def window_mean(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> WindowMe
 def drifts(w: WindowMean, tol: float) -> bool:
     """Whether the window is not stationary: its linear trend exceeds ``Z_TREND`` standard errors
     and the fitted change across the window exceeds ``tol`` of the mean (a significant drift within
-    the tolerance is accepted; its offset is in ``w.se``).  An undefined trend counts as a drift."""
+    the tolerance is accepted; its offset is in ``w.se``).  An undefined trend counts as a drift.
+
+    Parameters
+    ----------
+    w : WindowMean
+        The window's mean and trend.
+    tol : float
+        Relative tolerance / - of the change across the window.
+
+    Returns
+    -------
+    bool
+        True when the window drifts (or its trend is undefined).
+    """
     if not (math.isfinite(w.z_trend) and math.isfinite(w.drift)):
         return True
     return abs(w.z_trend) > Z_TREND and abs(w.drift) > tol * abs(w.mean)
 
 
 def interval_rates(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Exact mean rate of x over each recording interval, diff(x) / diff(t), per column."""
+    """Exact mean rate of x over each recording interval, diff(x) / diff(t), per column.
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    x : ndarray
+        Sampled quantity, shape (n,) or (n, m) (e.g. energy / J or angle / rad).
+
+    Returns
+    -------
+    ndarray
+        Rates, shape (n - 1,) or (n - 1, m), unit of x per second (e.g. W or rad/s).
+    """
     dt = np.diff(np.asarray(t, dtype=float))
     dx = np.diff(np.asarray(x, dtype=float), axis=0)
     return dx / (dt if dx.ndim == 1 else dt[:, None])
@@ -224,10 +361,24 @@ class StableStats:
 
     @property
     def relative_se(self) -> dict[str, float]:
+        """Relative standard errors / - of the two stable-stage means.
+
+        ``{"dissipated_total": ..., "cage_speed": ...}``: standard error over the absolute mean
+        (``inf`` for a zero mean).
+        """
         return {"dissipated_total": _rel(self.total_se_W, self.total_W),
                 "cage_speed": _rel(self.cage_se_rad_s, self.cage_rad_s)}
 
     def to_dict(self) -> dict[str, object]:
+        """The statistics as a JSON-ready dictionary (the ``stable_stage`` entry of summary.json).
+
+        Returns
+        -------
+        dict of str to object
+            Window / s, convergence and reason, tolerance / -, relative standard errors / -,
+            autocorrelation times / s, effective samples / -, trend z / - and drift (W, rad/s), earliest
+            start / s.
+        """
         return {"window_s": [self.t0, self.t1], "converged": self.converged, "reason": self.reason,
                 "transient_end_seen": self.transient_end_seen, "tol": self.tol,
                 "relative_se": self.relative_se,
@@ -271,7 +422,33 @@ def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.
     ``min_window`` (s) long, neither signal drifts (:func:`drifts`) and both drift-covering
     standard errors (:func:`window_mean` with
     ``min_effective``) are at most ``tol`` times their means, and the same held for the record
-    that ended ``continuation`` (s) earlier; otherwise ``reason`` says which condition failed."""
+    that ended ``continuation`` (s) earlier; otherwise ``reason`` says which condition failed.
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    acc : ndarray
+        Energy accumulators / J, shape (n, n_acc); columns 1-5 are the dissipation per component.
+    theta_c : ndarray
+        Cage angle / rad, shape (n,).
+    tol : float
+        Relative tolerance / - of the standard errors and the drift.
+    min_window : float
+        Shortest stable stage / s.
+    min_effective : float
+        Least number of autocorrelation times / - in the window (``guarded_se``).
+    min_start : float
+        Earliest start of the window / s.
+    continuation : float
+        The record this much shorter / s must be accepted too (0: no such check).
+
+    Returns
+    -------
+    StableStats
+        The window, whether it converged and why not, and the means (total dissipated power / W,
+        cage speed / (rad/s)) with their errors.
+    """
     t = np.asarray(t, dtype=float)
     n = len(t)
     if n < 2 * MSER_BATCH + 1:
@@ -317,7 +494,22 @@ def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.
 
 def window_standard_errors(t: np.ndarray, x: np.ndarray, i0: int, i1: int) -> np.ndarray:
     """Drift-covering standard error (:func:`window_mean`) of the window mean rate of every column of
-    x (accumulated energies, J, or an angle, rad) over samples i0..i1, in the unit of x per second."""
+    x (accumulated energies, J, or an angle, rad) over samples i0..i1, in the unit of x per second.
+
+    Parameters
+    ----------
+    t : ndarray
+        Sample times / s, shape (n,).
+    x : ndarray
+        Accumulated energies / J or an angle / rad, shape (n,) or (n, m).
+    i0, i1 : int
+        First and last sample of the window.
+
+    Returns
+    -------
+    ndarray
+        The standard errors, shape () for a 1-D x or (m,), unit of x per second (W or rad/s).
+    """
     rates = interval_rates(np.asarray(t)[i0:i1 + 1], np.asarray(x)[i0:i1 + 1])
     if rates.ndim == 1:
         return np.array(window_mean(rates).se)
