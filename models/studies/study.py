@@ -143,20 +143,68 @@ class CaseSpec:
         object.__setattr__(self, "run_options", dict(self.run_options))
 
     def params(self) -> BearingParams:
-        """The bearing of this case (raises ParameterError for bad overrides)."""
+        """The bearing of this case.
+
+        Returns
+        -------
+        BearingParams
+            ``BearingParams().replace(**self.overrides)`` (SI).
+
+        Raises
+        ------
+        ParameterError
+            For bad overrides.
+        """
         return BearingParams().replace(**self.overrides)
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec as a JSON-ready dictionary.
+
+        Returns
+        -------
+        dict of str to Any
+            ``study``, ``case_id``, ``overrides`` and ``run_options`` (JSON-ready copies).
+        """
         return {"study": self.study, "case_id": self.case_id, "overrides": _jsonable(self.overrides),
                 "run_options": _jsonable(self.run_options)}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CaseSpec:
+        """The spec of a dictionary written by ``to_dict``.
+
+        Parameters
+        ----------
+        d : mapping
+            With the keys ``study``, ``case_id``, ``overrides`` and ``run_options``.
+
+        Returns
+        -------
+        CaseSpec
+            The spec.
+
+        Raises
+        ------
+        KeyError
+            If a key is missing.
+        ValueError
+            If the study name or case id is not a safe file name.
+        """
         return cls(d["study"], d["case_id"], dict(d["overrides"]), dict(d["run_options"]))
 
     def same_case(self, other: CaseSpec | Mapping[str, Any]) -> bool:
         """True when ``other`` (a spec or its dict) describes the same computation: equal case id,
-        overrides and run options (the study name does not matter, so studies share cases)."""
+        overrides and run options (the study name does not matter, so studies share cases).
+
+        Parameters
+        ----------
+        other : CaseSpec or mapping
+            Another spec or its ``to_dict()``.
+
+        Returns
+        -------
+        bool
+            Whether both describe the same computation.
+        """
         o = other.to_dict() if isinstance(other, CaseSpec) else other
         return (o.get("case_id") == self.case_id and _jsonable(o.get("overrides")) == _jsonable(self.overrides)
                 and _jsonable(o.get("run_options")) == _jsonable(self.run_options))
@@ -167,7 +215,19 @@ class CaseSpec:
 def fingerprint(spec: CaseSpec) -> dict[str, Any]:
     """Everything that determines a case's result: the complete bearing (every parameter, not just
     the overrides, so a changed default counts) and every run option of ``models.run.case.run_case``
-    (its defaults filled in; ``progress`` excluded)."""
+    (its defaults filled in; ``progress`` excluded).
+
+    Parameters
+    ----------
+    spec : CaseSpec
+        The case.
+
+    Returns
+    -------
+    dict of str to Any
+        ``{"params": ..., "run_options": ...}`` as strict-JSON values (SI units); bad overrides give
+        ``params = {"invalid": message, "overrides": ...}``.
+    """
     from vpocket_crb.models.run.case import run_case
 
     opts = {k: p.default for k, p in inspect.signature(run_case).parameters.items()
@@ -190,7 +250,18 @@ def _flat(d: Any, prefix: str = "") -> dict[str, Any]:
 
 
 def fingerprint_differences(stored: Mapping[str, Any], current: Mapping[str, Any]) -> list[str]:
-    """``name: stored -> current`` for every option or parameter that differs between two fingerprints."""
+    """``name: stored -> current`` for every option or parameter that differs between two fingerprints.
+
+    Parameters
+    ----------
+    stored, current : mapping
+        Two fingerprints (``fingerprint``), or any nested dictionaries.
+
+    Returns
+    -------
+    list of str
+        One ``name: stored -> current`` line per differing entry, sorted by name; empty when equal.
+    """
     a, b = _flat(dict(stored)), _flat(dict(current))
     diffs = []
     for key in sorted(set(a) | set(b)):
@@ -218,6 +289,16 @@ def case_id_for(overrides: Mapping[str, Any]) -> str:
     ``n24000_W100_v_a40_b50`` or ``n12000_W900_arc_z6``.  Overrides other than speed, load, pocket and
     roller count are appended as ``group.field-value``; if any value had to be sanitised, a short hash of
     the overrides is added so that ids stay unique.  24000 and 24000.0 give the same id.
+
+    Parameters
+    ----------
+    overrides : mapping
+        Parameter overrides ``group__field`` -> value (SI; speed / (r/min), load / N, angles / deg).
+
+    Returns
+    -------
+    str
+        The case id (``"default"`` without overrides).
 
     Examples
     --------
@@ -250,7 +331,13 @@ def case_id_for(overrides: Mapping[str, Any]) -> str:
 
 @functools.cache
 def run_option_keys() -> frozenset[str]:
-    """Keyword arguments of ``models.run.case.run_case`` a spec may set (read from its signature)."""
+    """Keyword arguments of ``models.run.case.run_case`` a spec may set (read from its signature).
+
+    Returns
+    -------
+    frozenset of str
+        The parameter names of ``run_case`` except ``params``.
+    """
     from vpocket_crb.models.run.case import run_case
 
     return frozenset(inspect.signature(run_case).parameters) - {"params"}
@@ -278,7 +365,32 @@ def _check_run_options(opts: Mapping[str, Any]) -> None:
 def make_spec(study: str, overrides: Mapping[str, Any], run_options: Mapping[str, Any] | None = None,
               extra_overrides: Mapping[str, Any] | None = None) -> CaseSpec:
     """A checked spec: overrides (plus ``extra_overrides``, e.g. ``geometry__n_rollers``) must build a
-    valid BearingParams; run options = a copy of DEFAULT_RUN_OPTIONS updated by ``run_options``."""
+    valid BearingParams; run options = a copy of DEFAULT_RUN_OPTIONS updated by ``run_options``.
+
+    Parameters
+    ----------
+    study : str
+        Study name (a safe file name).
+    overrides : mapping
+        Parameter overrides ``group__field`` -> value (SI).
+    run_options : mapping, optional
+        Keyword arguments of ``run_case`` updating ``DEFAULT_RUN_OPTIONS``.
+    extra_overrides : mapping, optional
+        Further overrides, applied after ``overrides``.
+
+    Returns
+    -------
+    CaseSpec
+        The checked spec, its case id from ``case_id_for``.
+
+    Raises
+    ------
+    ParameterError
+        If the overrides do not build valid parameters in the admissible run range, or a run option
+        is unknown or out of range.
+    ValueError
+        If ``study`` is not a safe file name.
+    """
     from vpocket_crb.models.params.checks import check_run_range
 
     ov = {**dict(overrides), **dict(extra_overrides or {})}
@@ -326,7 +438,33 @@ def speed_sweep(speeds_rpm: Sequence[float] = PAPER_SPEEDS_RPM, load_N: float = 
                 pockets: Sequence[PocketSpec] = DEFAULT_POCKETS, *, study: str = "speed",
                 run_options: Mapping[str, Any] | None = None,
                 extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
-    """Inner-ring speed sweep at a fixed radial load for each pocket (Fig. 6: V pockets; Fig. 9, 12)."""
+    """Inner-ring speed sweep at a fixed radial load for each pocket (Fig. 6: V pockets; Fig. 9, 12).
+
+    Parameters
+    ----------
+    speeds_rpm : sequence of float
+        Inner-ring speeds / (r/min).
+    load_N : float
+        Radial load / N.
+    pockets : sequence of (str, float or None, float or None)
+        ``("v", alpha_deg, beta_deg)`` with the wall angles / deg, or ``("arc", None, None)``.
+    study : str
+        Study name (a safe file name).
+    run_options : mapping, optional
+        Keyword arguments of ``run_case`` updating ``DEFAULT_RUN_OPTIONS`` (step / s, t_max / s, ...).
+    extra_overrides : mapping, optional
+        Further parameter overrides (``group__field``, SI) for every case, e.g. ``geometry__n_rollers``.
+
+    Returns
+    -------
+    list of CaseSpec
+        The checked specs, one per distinct case id.
+
+    Raises
+    ------
+    ParameterError
+        If a value list is empty, a pocket is malformed, or a case's parameters or run options fail the checks.
+    """
     return _unique(make_spec(study, {**_operating(n, load_N), **_pocket_overrides(p)}, run_options, extra_overrides)
                    for p in _nonempty("pockets", pockets) for n in _nonempty("speeds_rpm", speeds_rpm))
 
@@ -335,7 +473,33 @@ def load_sweep(loads_N: Sequence[float] = PAPER_LOADS_N, speed_rpm: float = HIGH
                pockets: Sequence[PocketSpec] = DEFAULT_POCKETS, *, study: str = "load",
                run_options: Mapping[str, Any] | None = None,
                extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
-    """Radial load sweep at a fixed inner-ring speed for each pocket (Fig. 7: V pockets; Fig. 10)."""
+    """Radial load sweep at a fixed inner-ring speed for each pocket (Fig. 7: V pockets; Fig. 10).
+
+    Parameters
+    ----------
+    loads_N : sequence of float
+        Radial loads / N.
+    speed_rpm : float
+        Inner-ring speed / (r/min).
+    pockets : sequence of (str, float or None, float or None)
+        ``("v", alpha_deg, beta_deg)`` with the wall angles / deg, or ``("arc", None, None)``.
+    study : str
+        Study name (a safe file name).
+    run_options : mapping, optional
+        Keyword arguments of ``run_case`` updating ``DEFAULT_RUN_OPTIONS`` (step / s, t_max / s, ...).
+    extra_overrides : mapping, optional
+        Further parameter overrides (``group__field``, SI) for every case, e.g. ``geometry__n_rollers``.
+
+    Returns
+    -------
+    list of CaseSpec
+        The checked specs, one per distinct case id.
+
+    Raises
+    ------
+    ParameterError
+        If a value list is empty, a pocket is malformed, or a case's parameters or run options fail the checks.
+    """
     return _unique(make_spec(study, {**_operating(speed_rpm, w), **_pocket_overrides(p)}, run_options,
                              extra_overrides)
                    for p in _nonempty("pockets", pockets) for w in _nonempty("loads_N", loads_N))
@@ -347,7 +511,33 @@ def orthogonal(load_N: float = LIGHT_LOAD_N, speed_rpm: float = HIGH_SPEED_RPM,
                extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
     """The L16(4^2) orthogonal test of the V-pocket wall angles alpha, beta (Table 4; Table 5 at 100 N,
     Table 6 at 900 N, both 24000 r/min), in the tables' run order.  Study name default
-    ``orthogonal_<load>N``."""
+    ``orthogonal_<load>N``.
+
+    Parameters
+    ----------
+    load_N : float
+        Radial load / N.
+    speed_rpm : float
+        Inner-ring speed / (r/min).
+    levels : sequence of float
+        The four levels / deg of both wall angles.
+    study : str, optional
+        Study name; default ``orthogonal_<load>N``.
+    run_options : mapping, optional
+        Keyword arguments of ``run_case`` updating ``DEFAULT_RUN_OPTIONS``.
+    extra_overrides : mapping, optional
+        Further parameter overrides (``group__field``, SI) for every case.
+
+    Returns
+    -------
+    list of CaseSpec
+        The 16 specs in run order.
+
+    Raises
+    ------
+    ParameterError
+        If a case's parameters or run options fail the checks.
+    """
     name = study or f"orthogonal_{_fmt_value(float(load_N))}N"
     return [make_spec(name, {**_operating(speed_rpm, load_N), **_pocket_overrides(("v", a, b))}, run_options,
                       extra_overrides)
@@ -360,7 +550,37 @@ def v_vs_arc(speeds_rpm: Sequence[float] = PAPER_SPEEDS_RPM, loads_N: Sequence[f
              run_options: Mapping[str, Any] | None = None,
              extra_overrides: Mapping[str, Any] | None = None) -> list[CaseSpec]:
     """Optimised V pocket vs ordinary arc pocket (section 4): the speed sweep at 100 N (Fig. 9, 11a-b, 12)
-    and the load sweep at 24000 r/min (Fig. 10, 11c); the shared point is run once."""
+    and the load sweep at 24000 r/min (Fig. 10, 11c); the shared point is run once.
+
+    Parameters
+    ----------
+    speeds_rpm : sequence of float
+        Inner-ring speeds / (r/min) of the speed sweep.
+    loads_N : sequence of float
+        Radial loads / N of the load sweep.
+    speed_sweep_load_N : float
+        Radial load / N of the speed sweep.
+    load_sweep_speed_rpm : float
+        Inner-ring speed / (r/min) of the load sweep.
+    pockets : sequence of (str, float or None, float or None)
+        ``("v", alpha_deg, beta_deg)`` with the wall angles / deg, or ``("arc", None, None)``.
+    study : str
+        Study name (a safe file name).
+    run_options : mapping, optional
+        Keyword arguments of ``run_case`` updating ``DEFAULT_RUN_OPTIONS`` (step / s, t_max / s, ...).
+    extra_overrides : mapping, optional
+        Further parameter overrides (``group__field``, SI) for every case, e.g. ``geometry__n_rollers``.
+
+    Returns
+    -------
+    list of CaseSpec
+        The checked specs, one per distinct case id.
+
+    Raises
+    ------
+    ParameterError
+        If a value list is empty, a pocket is malformed, or a case's parameters or run options fail the checks.
+    """
     kw: dict[str, Any] = {"study": study, "run_options": run_options, "extra_overrides": extra_overrides}
     return _unique(speed_sweep(speeds_rpm, speed_sweep_load_N, pockets, **kw)
                    + load_sweep(loads_N, load_sweep_speed_rpm, pockets, **kw))
@@ -368,7 +588,19 @@ def v_vs_arc(speeds_rpm: Sequence[float] = PAPER_SPEEDS_RPM, loads_N: Sequence[f
 
 # -- one case --------------------------------------------------------------------------------------------
 def base_row(spec: CaseSpec) -> dict[str, Any]:
-    """A row with the identifying columns of ``spec`` filled and every result column empty (NaN)."""
+    """A row with the identifying columns of ``spec`` filled and every result column empty (NaN).
+
+    Parameters
+    ----------
+    spec : CaseSpec
+        The case.
+
+    Returns
+    -------
+    dict of str to Any
+        A row with the keys ``ROW_FIELDS``: speed / (r/min), load / N, pocket, wall angles / deg,
+        roller count, engine and step / s from the spec (from the overrides alone when they are invalid).
+    """
     row: dict[str, Any] = dict.fromkeys(ROW_FIELDS, math.nan)
     row.update(case_id=spec.case_id, study=spec.study, converged=False, error="",
                engine=str(spec.run_options.get("engine", "")), step_s=spec.run_options.get("step", math.nan))
@@ -390,7 +622,20 @@ def base_row(spec: CaseSpec) -> dict[str, Any]:
 
 def error_row(spec: CaseSpec, exc: BaseException) -> dict[str, Any]:
     """The row of a failed case: identifying columns, converged False, ``error`` = the exception text
-    (``simulated_s`` = how far a diverged run got, when its model is attached)."""
+    (``simulated_s`` = how far a diverged run got, when its model is attached).
+
+    Parameters
+    ----------
+    spec : CaseSpec
+        The case.
+    exc : BaseException
+        The exception the case raised.
+
+    Returns
+    -------
+    dict of str to Any
+        The row (keys ``ROW_FIELDS``).
+    """
     row = base_row(spec)
     row["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ").strip() or type(exc).__name__
     model = getattr(exc, "model", None)
@@ -403,7 +648,22 @@ def error_row(spec: CaseSpec, exc: BaseException) -> dict[str, Any]:
 
 
 def row_from_summary(spec: CaseSpec, summary: Mapping[str, Any], arrays: Mapping[str, np.ndarray]) -> dict[str, Any]:
-    """The flat result row of a finished case (see ROW_FIELDS) from run_case's summary and arrays."""
+    """The flat result row of a finished case (see ROW_FIELDS) from run_case's summary and arrays.
+
+    Parameters
+    ----------
+    spec : CaseSpec
+        The case.
+    summary : mapping
+        ``run_case``'s summary (powers / W, speeds / (rad/s), forces / N, times / s).
+    arrays : mapping of str to ndarray
+        ``run_case``'s recording (not read).
+
+    Returns
+    -------
+    dict of str to Any
+        The row, keys ``ROW_FIELDS``, in the units their names carry.
+    """
     row = base_row(spec)
     t0, t1 = (float(x) for x in summary["stable_window_s"])
     pl, dp = summary["power_loss_W"], summary["dissipated_power_W"]
@@ -437,7 +697,27 @@ def run_one(spec: CaseSpec, keep_summary: bool = False) -> dict[str, Any]:
     """Run one case with ``models.run.case.run_case(spec.params(), **spec.run_options)`` and return its flat
     row (ROW_FIELDS).  Exceptions (ParameterError, DivergenceError, ...) propagate; run_study turns them
     into error rows.  ``keep_summary`` adds the whole summary under the key ``"summary"`` (run_study stores
-    it in the case's JSON file, not in the CSV)."""
+    it in the case's JSON file, not in the CSV).
+
+    Parameters
+    ----------
+    spec : CaseSpec
+        The case.
+    keep_summary : bool
+        Add the summary under ``"summary"``.
+
+    Returns
+    -------
+    dict of str to Any
+        The row (``row_from_summary``); ``error`` is ``"failed: ..."`` when a self-check failed.
+
+    Raises
+    ------
+    ParameterError
+        For bad overrides or run options.
+    RuntimeError
+        DivergenceError / OdeDivergenceError when the run diverges.
+    """
     from vpocket_crb.models.run.case import run_case
 
     params = spec.params()
@@ -469,6 +749,20 @@ def _execute(case_fn: Callable[[CaseSpec], Mapping[str, Any]] | None,
 
 # -- files -----------------------------------------------------------------------------------------------
 def case_path(out_dir: str | Path, case_id: str) -> Path:
+    """The file of a finished case.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The study's output folder.
+    case_id : str
+        The case id.
+
+    Returns
+    -------
+    Path
+        ``<out_dir>/cases/<case_id>.json``.
+    """
     return Path(out_dir) / "cases" / f"{case_id}.json"
 
 
@@ -487,7 +781,20 @@ def _refuse_constant(name: str) -> Any:
 def stored_problem(out_dir: str | Path, case_id: str) -> str | None:
     """Why ``<out>/cases/<case_id>.json`` cannot be resumed from (None when it is absent or sound): not
     readable, not strict JSON, a non-finite number, not a case file of this program, or the file of
-    another case."""
+    another case.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The study's output folder.
+    case_id : str
+        The case id.
+
+    Returns
+    -------
+    str or None
+        The reason, or None.
+    """
     p = case_path(out_dir, case_id)
     if not p.is_file():
         return None
@@ -516,7 +823,20 @@ def _stored_doc(out_dir: str | Path, case_id: str) -> dict[str, Any] | None:
 
 def stored_conflict(out_dir: str | Path, spec: CaseSpec) -> list[str] | None:
     """The differences (see :func:`fingerprint_differences`) when ``<out>/cases/<case_id>.json`` holds
-    this case computed with other parameters or run options; None when absent, unreadable or equal."""
+    this case computed with other parameters or run options; None when absent, unreadable or equal.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The study's output folder.
+    spec : CaseSpec
+        The case.
+
+    Returns
+    -------
+    list of str or None
+        The differences, or None.
+    """
     doc = _stored_doc(out_dir, spec.case_id)
     if doc is None:
         return None
@@ -532,7 +852,20 @@ def stored_conflict(out_dir: str | Path, spec: CaseSpec) -> list[str] | None:
 
 def load_case(out_dir: str | Path, spec: CaseSpec) -> dict[str, Any] | None:
     """The stored row of ``spec`` if ``<out>/cases/<case_id>.json`` exists, is readable and was computed
-    for the same overrides and run options; else None."""
+    for the same overrides and run options; else None.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The study's output folder.
+    spec : CaseSpec
+        The case.
+
+    Returns
+    -------
+    dict of str to Any or None
+        The stored row (a JSON null of a number column as NaN), or None.
+    """
     doc = _stored_doc(out_dir, spec.case_id)
     if doc is None or stored_conflict(out_dir, spec) is not None:
         return None
@@ -566,12 +899,34 @@ def _sort_key(row: Mapping[str, Any]) -> tuple[Any, ...]:
 
 
 def sort_rows(rows: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Deterministic row order: study, pocket, alpha, beta, load, speed, case id."""
+    """Deterministic row order: study, pocket, alpha, beta, load, speed, case id.
+
+    Parameters
+    ----------
+    rows : iterable of mapping
+        Result rows.
+
+    Returns
+    -------
+    list of dict
+        Copies of the rows, sorted.
+    """
     return [dict(r) for r in sorted(rows, key=_sort_key)]
 
 
 def rows_to_csv(rows: Iterable[Mapping[str, Any]]) -> str:
-    """CSV text of the rows (ROW_FIELDS first, any extra keys after, sorted; None -> empty cell)."""
+    """CSV text of the rows (ROW_FIELDS first, any extra keys after, sorted; None -> empty cell).
+
+    Parameters
+    ----------
+    rows : iterable of mapping
+        Result rows.
+
+    Returns
+    -------
+    str
+        The CSV text with a header line; rows in ``sort_rows`` order, a non-finite number as an empty cell.
+    """
     rows = sort_rows(rows)
     extra = sorted({k for r in rows for k in r} - set(ROW_FIELDS))
     cols = list(ROW_FIELDS) + extra
@@ -585,7 +940,23 @@ def rows_to_csv(rows: Iterable[Mapping[str, Any]]) -> str:
 
 def read_csv(path: str | Path) -> list[dict[str, Any]]:
     """Rows of a study CSV with types restored: ``converged`` bool, text columns str, others float
-    (empty cell -> NaN)."""
+    (empty cell -> NaN).
+
+    Parameters
+    ----------
+    path : str or Path
+        A study CSV (``rows_to_csv``).
+
+    Returns
+    -------
+    list of dict of str to Any
+        The rows; a number cell that does not parse is kept as text.
+
+    Raises
+    ------
+    ParameterError
+        If a line has another number of fields than the header.
+    """
     out: list[dict[str, Any]] = []
     with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
@@ -724,7 +1095,50 @@ def run_study(specs: Sequence[CaseSpec], out_dir: str | Path, executor: Executor
     stderr and run again (a file of another case is refused: it was put there by hand).
 
     The local pool uses the "spawn" start method (no fork of a process holding threads or an Exudyn
-    system), so a calling script needs the usual ``if __name__ == "__main__":`` guard."""
+    system), so a calling script needs the usual ``if __name__ == "__main__":`` guard.
+
+    Parameters
+    ----------
+    specs : sequence of CaseSpec
+        The cases; one case id must not stand for different computations.
+    out_dir : str or Path
+        The output folder.
+    executor : concurrent.futures.Executor, optional
+        Runs the cases (not shut down here).
+    max_workers : int, optional
+        Processes of the local pool (>= 1); default ``os.cpu_count()``.
+    scheduler : str, optional
+        Address of a Dask scheduler.
+    progress : bool
+        Progress on stderr.
+    case_fn : callable, optional
+        Replaces ``run_one``.
+    retry_failed : bool
+        Run recorded failures again.
+    scheduler_timeout : float
+        Time / s allowed to reach the scheduler.
+    study_options : mapping, optional
+        The options of the command that built the specs.
+
+    Returns
+    -------
+    list of dict of str to Any
+        All rows, CSV order.
+
+    Raises
+    ------
+    ValueError
+        If there are no specs, both ``executor`` and ``scheduler`` are given, ``max_workers`` < 1, or a
+        case id stands for different computations.
+    StudyConflictError
+        If ``out_dir`` holds cases or a study of other options.
+    OutputPathError
+        If ``out_dir`` is not new, empty or an earlier study output.
+    FolderLockedError
+        If another study runs on ``out_dir``.
+    SchedulerError
+        If the scheduler cannot be reached.
+    """
     specs = list(specs)
     if not specs:
         raise ValueError("run_study: no cases")
@@ -804,7 +1218,25 @@ def _check_stored_files(out_dir: Path, unique: Mapping[str, CaseSpec]) -> None:
 
 def connect_scheduler(address: str, timeout: float = 10.0) -> Any:
     """A ``distributed.Client`` of the Dask scheduler at ``address``; SchedulerError (naming the address)
-    when it cannot be reached within ``timeout`` s or the address is malformed."""
+    when it cannot be reached within ``timeout`` s or the address is malformed.
+
+    Parameters
+    ----------
+    address : str
+        Scheduler address, e.g. ``"tcp://127.0.0.1:8786"``.
+    timeout : float
+        Time / s allowed to connect.
+
+    Returns
+    -------
+    distributed.Client
+        The connected client.
+
+    Raises
+    ------
+    SchedulerError
+        If ``distributed`` is not installed or the scheduler cannot be reached.
+    """
     try:
         import distributed
     except ImportError:
@@ -915,7 +1347,20 @@ def _run_cases(specs: list[CaseSpec], unique: dict[str, CaseSpec], out_dir: Path
 
 
 def provenance_path(out_dir: str | Path, study: str) -> Path:
-    """The sidecar of ``<out>/<study>.csv``: ``<out>/<study>.provenance.json``."""
+    """The sidecar of ``<out>/<study>.csv``: ``<out>/<study>.provenance.json``.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The study's output folder.
+    study : str
+        The study name.
+
+    Returns
+    -------
+    Path
+        The sidecar's path.
+    """
     return Path(out_dir) / f"{study}.provenance.json"
 
 
