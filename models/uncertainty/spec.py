@@ -93,14 +93,36 @@ class UncertainParameter:
     source: str
 
     def from_unit(self, u: np.ndarray | float) -> np.ndarray:
-        """Inverse distribution function: unit-interval coordinate(s) ``u`` -> sample value(s)."""
+        """Inverse distribution function: unit-interval coordinate(s) ``u`` -> sample value(s).
+
+        Parameters
+        ----------
+        u : float or ndarray
+            Coordinate(s) in [0, 1].
+
+        Returns
+        -------
+        ndarray
+            Sample value(s) in the parameter's unit (SI for ``"value"``, - for ``"scale"``).
+        """
         u = np.asarray(u, dtype=float)
         if self.distribution == "uniform":
             return self.low + u * (self.high - self.low)
         return self.low * (self.high / self.low) ** u
 
     def to_unit(self, x: np.ndarray | float) -> np.ndarray:
-        """Distribution function: sample value(s) -> unit-interval coordinate(s)."""
+        """Distribution function: sample value(s) -> unit-interval coordinate(s).
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Sample value(s) in the parameter's unit.
+
+        Returns
+        -------
+        ndarray
+            Coordinate(s), in [0, 1] for values inside the range.
+        """
         x = np.asarray(x, dtype=float)
         if self.distribution == "uniform":
             return (x - self.low) / (self.high - self.low)
@@ -193,7 +215,25 @@ MAX_SEED = 2**32 - 1 - 16
 
 
 def check_seed(seed: object, name: str = "--seed") -> int:
-    """The seed as an int; ParameterError unless it is an integer in [0, MAX_SEED]."""
+    """The seed as an int; ParameterError unless it is an integer in [0, MAX_SEED].
+
+    Parameters
+    ----------
+    seed : object
+        The seed given.
+    name : str
+        The option the error message names.
+
+    Returns
+    -------
+    int
+        The seed.
+
+    Raises
+    ------
+    ParameterError
+        If ``seed`` is not an integer (a bool is not) in [0, MAX_SEED].
+    """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= int(seed) <= MAX_SEED:
         raise ParameterError(f"{name} = {seed!r}: a seed must be an integer in [0, {MAX_SEED}] (numpy's samplers "
                              "take seeds below 2**32)")
@@ -242,12 +282,41 @@ def _check_extremes(spec: Sequence[UncertainParameter], defaults: BearingParams,
 
 
 def salib_problem(spec: Sequence[UncertainParameter]) -> dict[str, Any]:
-    """The SALib problem on the unit hypercube (samples are mapped by :func:`to_physical`)."""
+    """The SALib problem on the unit hypercube (samples are mapped by :func:`to_physical`).
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+
+    Returns
+    -------
+    dict of str to Any
+        ``num_vars``, ``names`` and ``bounds`` ([0, 1] for every parameter).
+    """
     return {"num_vars": len(spec), "names": [p.name for p in spec], "bounds": [[0.0, 1.0]] * len(spec)}
 
 
 def to_physical(spec: Sequence[UncertainParameter], unit_samples: np.ndarray) -> np.ndarray:
-    """Map an (n, k) unit-hypercube sample to parameter values (column j by parameter j's distribution)."""
+    """Map an (n, k) unit-hypercube sample to parameter values (column j by parameter j's distribution).
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    unit_samples : ndarray
+        Unit-hypercube sample, shape (n, k) (a single row may be 1-D).
+
+    Returns
+    -------
+    ndarray
+        Parameter values, shape (n, k), in each parameter's unit.
+
+    Raises
+    ------
+    ValueError
+        If the column count differs from the number of parameters or a coordinate lies outside [0, 1].
+    """
     u = np.atleast_2d(np.asarray(unit_samples, dtype=float))
     if u.shape[1] != len(spec):
         raise ValueError(f"sample has {u.shape[1]} columns, the specification {len(spec)} parameters")
@@ -261,6 +330,25 @@ def overrides_for(spec: Sequence[UncertainParameter], values: Sequence[float],
     """``BearingParams.replace`` keys (``group__field``) of one physical sample.
 
     A ``"scale"`` parameter multiplies the value each target has in ``base`` (the defaults if omitted).
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    values : sequence of float
+        One physical sample, one value per parameter (its unit).
+    base : BearingParams, optional
+        The parameter set the scales refer to.
+
+    Returns
+    -------
+    dict of str to float
+        ``group__field`` -> value, SI.
+
+    Raises
+    ------
+    ValueError
+        If ``values`` and ``spec`` differ in length.
     """
     base = BearingParams() if base is None else base
     out: dict[str, float] = {}
@@ -272,21 +360,64 @@ def overrides_for(spec: Sequence[UncertainParameter], values: Sequence[float],
 
 
 def nominal_unit_point(spec: Sequence[UncertainParameter]) -> np.ndarray:
-    """The unit-hypercube coordinates of the project's defaults."""
+    """The unit-hypercube coordinates of the project's defaults.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+
+    Returns
+    -------
+    ndarray
+        Shape (k,).
+    """
     return np.array([float(p.to_unit(p.nominal)) for p in spec])
 
 
 # -- samples -----------------------------------------------------------------------------------------------
 def morris_sample(spec: Sequence[UncertainParameter], trajectories: int, levels: int = 4,
                   seed: int = 1) -> np.ndarray:
-    """Morris trajectories on the unit hypercube, ``(trajectories (k + 1), k)``."""
+    """Morris trajectories on the unit hypercube, ``(trajectories (k + 1), k)``.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    trajectories : int
+        Number of trajectories r.
+    levels : int
+        Grid levels of the Morris design.
+    seed : int
+        Seed of the sampler.
+
+    Returns
+    -------
+    ndarray
+        Shape (r (k + 1), k), coordinates in [0, 1].
+    """
     from SALib.sample import morris
 
     return morris.sample(salib_problem(spec), trajectories, num_levels=levels, seed=seed)
 
 
 def lhs_sample(spec: Sequence[UncertainParameter], n: int, seed: int = 1) -> np.ndarray:
-    """A Latin hypercube sample of size ``n`` on the unit hypercube, ``(n, k)``."""
+    """A Latin hypercube sample of size ``n`` on the unit hypercube, ``(n, k)``.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    n : int
+        Sample size.
+    seed : int
+        Seed of the sampler.
+
+    Returns
+    -------
+    ndarray
+        Shape (n, k), coordinates in [0, 1].
+    """
     from SALib.sample import latin
 
     return latin.sample(salib_problem(spec), n, seed=seed)
@@ -306,6 +437,26 @@ def analyse_morris(spec: Sequence[UncertainParameter], unit_samples: np.ndarray,
 
     A failed run (NaN output) voids its trajectory: SALib's estimator needs whole trajectories, so the
     trajectories holding a NaN are dropped before the analysis.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    unit_samples : ndarray
+        The Morris sample (``morris_sample``), shape (r (k + 1), k).
+    y : ndarray
+        The output of each run (its unit, e.g. W), shape (r (k + 1),).
+    levels : int
+        Grid levels of the design.
+    seed : int
+        Seed of the bootstrap.
+    point, output : str
+        Operating point and output name written into the rows.
+
+    Returns
+    -------
+    list of dict of str to Any
+        Rows with the keys ``SENSITIVITY_FIELDS``; empty when too few valid runs remain.
     """
     from SALib.analyze import morris
 
@@ -332,7 +483,27 @@ def analyse_morris(spec: Sequence[UncertainParameter], unit_samples: np.ndarray,
 
 def analyse_rbd_fast(spec: Sequence[UncertainParameter], unit_samples: np.ndarray, y: np.ndarray, *,
                      seed: int = 1, point: str = "", output: str = "") -> list[dict[str, Any]]:
-    """RBD-FAST first-order indices S1 with 95 % bootstrap intervals, one row per parameter."""
+    """RBD-FAST first-order indices S1 with 95 % bootstrap intervals, one row per parameter.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+    unit_samples : ndarray
+        The Latin hypercube sample (``lhs_sample``), shape (n, k).
+    y : ndarray
+        The output of each run (its unit), shape (n,); NaN runs are dropped.
+    seed : int
+        Seed of the bootstrap.
+    point, output : str
+        Operating point and output name written into the rows.
+
+    Returns
+    -------
+    list of dict of str to Any
+        Rows with the keys ``SENSITIVITY_FIELDS``; empty when too few valid runs remain.
+        Empty also for a constant output.
+    """
     from SALib.analyze import rbd_fast
 
     u, y = _valid(unit_samples, y)
@@ -351,7 +522,18 @@ def analyse_rbd_fast(spec: Sequence[UncertainParameter], unit_samples: np.ndarra
 
 
 def band(y: Sequence[float]) -> dict[str, float]:
-    """5 %, 50 % and 95 % points of the finite values of ``y`` (NaN when none), and their count."""
+    """5 %, 50 % and 95 % points of the finite values of ``y`` (NaN when none), and their count.
+
+    Parameters
+    ----------
+    y : sequence of float
+        The output over the samples (any unit).
+
+    Returns
+    -------
+    dict of str to float
+        ``p05``, ``p50``, ``p95`` in the unit of ``y`` and the count ``n``.
+    """
     v = np.asarray(y, dtype=float)
     v = v[np.isfinite(v)]
     if not len(v):
@@ -365,6 +547,16 @@ def optimum_probability(pocket_loss: Mapping[tuple[float, float], Sequence[float
 
     ``pocket_loss[(alpha, beta)][s]`` is the loss of that pocket for sample ``s`` (all pairs the same
     number of samples).  A sample in which any pair failed (NaN) is left out; ties share the win.
+
+    Parameters
+    ----------
+    pocket_loss : mapping of (float, float) to sequence of float
+        Pocket loss / W per sample for each pair of wall angles (alpha, beta) / deg.
+
+    Returns
+    -------
+    dict of (float, float) to float
+        Probability / - per pair; NaN when no sample is complete.
     """
     pairs = list(pocket_loss)
     table = np.array([np.asarray(pocket_loss[p], dtype=float) for p in pairs])  # (pairs, samples)
@@ -379,5 +571,16 @@ def optimum_probability(pocket_loss: Mapping[tuple[float, float], Sequence[float
 
 
 def describe(spec: Sequence[UncertainParameter]) -> list[dict[str, Any]]:
-    """Rows of the specification for tables: name, targets, kind, range, distribution, nominal, unit, source."""
+    """Rows of the specification for tables: name, targets, kind, range, distribution, nominal, unit, source.
+
+    Parameters
+    ----------
+    spec : sequence of UncertainParameter
+        The uncertainty specification (``load_spec``).
+
+    Returns
+    -------
+    list of dict of str to Any
+        One row per parameter, targets joined by ", ".
+    """
     return [dataclasses.asdict(p) | {"targets": ", ".join(p.targets)} for p in spec]
