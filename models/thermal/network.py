@@ -84,6 +84,8 @@ class OilSupply:
 
     @property
     def oil_volume_flow_m3_s(self) -> float:
+        """The oil flow ``flow_l_min`` in SI, / (m^3/s).
+        """
         return self.flow_l_min * M3_PER_L / S_PER_MIN
 
 
@@ -141,7 +143,25 @@ class ThermalParams:
 
 def load_thermal_toml(path: str | Path) -> tuple[ThermalParams, OilSupply]:
     """The ``[thermal]`` table of a parameter file (keys of ThermalParams and OilSupply; SI and the
-    units their metadata name).  Missing table or keys keep the defaults; unknown keys are errors."""
+    units their metadata name).  Missing table or keys keep the defaults; unknown keys are errors.
+
+    Parameters
+    ----------
+    path : str or Path
+        A parameter TOML file.
+
+    Returns
+    -------
+    thermal : ThermalParams
+        The network's materials and laws.
+    supply : OilSupply
+        The oil supply and surroundings.
+
+    Raises
+    ------
+    ParameterError
+        If the file cannot be read, ``[thermal]`` is not a table, a key is unknown or a value fails the checks.
+    """
     table = read_toml(path).get("thermal", {})
     if not isinstance(table, dict):
         raise ParameterError(f"{path}: [thermal] must be a table")
@@ -176,22 +196,77 @@ class Network:
     sources: np.ndarray  # W per node
 
     def index(self, name: str) -> int:
+        """Position of a node.
+
+        Parameters
+        ----------
+        name : str
+            A node name of ``nodes``.
+
+        Returns
+        -------
+        int
+            Its index in ``nodes``.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a node.
+        """
         return self.nodes.index(name)
 
     def conductances(self, T: np.ndarray) -> np.ndarray:
+        """The conductance of every edge at the node temperatures ``T``.
+
+        Parameters
+        ----------
+        T : ndarray
+            Node temperatures / degC in ``nodes`` order.
+
+        Returns
+        -------
+        ndarray
+            Conductances / (W/K) in ``edges`` order.
+        """
         return np.array([float(e.conductance(T)) for e in self.edges])
 
     def _temperature(self, T: np.ndarray, name: str) -> float:
         return float(T[self.nodes.index(name)]) if name in self.nodes else self.boundaries[name]
 
     def flows(self, T: np.ndarray, G: np.ndarray | None = None) -> np.ndarray:
-        """Heat flow along every edge, W (a -> b positive)."""
+        """Heat flow along every edge, W (a -> b positive).
+
+        Parameters
+        ----------
+        T : ndarray
+            Node temperatures / degC in ``nodes`` order.
+        G : ndarray, optional
+            Edge conductances / (W/K) in ``edges`` order; default ``conductances(T)``.
+
+        Returns
+        -------
+        ndarray
+            Heat flow / W per edge, ``edges`` order.
+        """
         G = self.conductances(T) if G is None else G
         return np.array([g * (self._temperature(T, e.a) - self._temperature(T, e.b))
                          for g, e in zip(G, self.edges, strict=True)])
 
     def net_inflow(self, T: np.ndarray, G: np.ndarray | None = None) -> np.ndarray:
-        """Q_i - sum of the heat leaving node i, W."""
+        """Q_i - sum of the heat leaving node i, W.
+
+        Parameters
+        ----------
+        T : ndarray
+            Node temperatures / degC in ``nodes`` order.
+        G : ndarray, optional
+            Edge conductances / (W/K) in ``edges`` order; default ``conductances(T)``.
+
+        Returns
+        -------
+        ndarray
+            Net heat inflow / W per node (sources plus flows in, less flows out), ``nodes`` order.
+        """
         q = self.sources.astype(float).copy()
         for flow, e in zip(self.flows(T, G), self.edges, strict=True):
             if e.a in self.nodes:
@@ -201,7 +276,20 @@ class Network:
         return q
 
     def linear_system(self, G: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """K, rhs of K T = Q + sum_boundaries G T_b for the given conductances."""
+        """K, rhs of K T = Q + sum_boundaries G T_b for the given conductances.
+
+        Parameters
+        ----------
+        G : ndarray
+            Edge conductances / (W/K) in ``edges`` order.
+
+        Returns
+        -------
+        K : ndarray
+            Conductance matrix / (W/K), shape (n, n).
+        rhs : ndarray
+            Right-hand side / W, shape (n,) (boundary temperatures / degC times their conductances).
+        """
         n = len(self.nodes)
         K = np.zeros((n, n))
         rhs = self.sources.astype(float).copy()
@@ -218,7 +306,20 @@ class Network:
         return K, rhs
 
     def boundary_outflow(self, T: np.ndarray, G: np.ndarray | None = None) -> float:
-        """Heat leaving the network into the boundaries, W."""
+        """Heat leaving the network into the boundaries, W.
+
+        Parameters
+        ----------
+        T : ndarray
+            Node temperatures / degC in ``nodes`` order.
+        G : ndarray, optional
+            Edge conductances / (W/K) in ``edges`` order; default ``conductances(T)``.
+
+        Returns
+        -------
+        float
+            Heat flow / W into the boundaries.
+        """
         return float(sum(f for f, e in zip(self.flows(T, G), self.edges, strict=True) if e.b not in self.nodes))
 
 
@@ -234,7 +335,30 @@ class SteadyState:
 
 def steady_state(net: Network, tol: float = 1e-10, max_iter: int = 200) -> SteadyState:
     """Solve K(T) T = Q + b(T) by fixed-point iteration on the conductances (radiation and the
-    convection coefficients depend on T); each step is one linear solve."""
+    convection coefficients depend on T); each step is one linear solve.
+
+    Parameters
+    ----------
+    net : Network
+        The network.
+    tol : float
+        Largest change of a node temperature / K between two iterations at convergence.
+    max_iter : int
+        Most iterations.
+
+    Returns
+    -------
+    SteadyState
+        Node temperatures / degC, heat flows / W and conductances / (W/K) per edge, sources / W per
+        node, the relative balance residual / - and the iteration count.
+
+    Raises
+    ------
+    ValueError
+        If a node has no path to a boundary (singular system).
+    RuntimeError
+        If the iteration does not converge within ``max_iter``.
+    """
     T = np.full(len(net.nodes), max(net.boundaries.values()))
     n_iter = 0
     for n_iter in range(1, max_iter + 1):  # noqa: B007 - the count is reported
@@ -271,7 +395,33 @@ def warm_up(net: Network, t_end: float, T0: Sequence[float] | None = None, n_out
     by scipy.integrate.solve_ivp (LSODA, which switches to a stiff method: the cavity oil's small
     capacity makes the system stiff; BDF alone stalls at the kink of the flat-plate law at the
     laminar-turbulent transition).
-    Returns (t / s, T / degC with one column per node)."""
+    Returns (t / s, T / degC with one column per node).
+
+    Parameters
+    ----------
+    net : Network
+        The network.
+    t_end : float
+        Duration / s.
+    T0 : sequence of float, optional
+        Start temperatures / degC per node, ``net.nodes`` order.
+    n_out : int
+        Number of output times, evenly spaced over [0, t_end].
+    rtol, atol : float
+        Tolerances of the integrator (atol / K).
+
+    Returns
+    -------
+    t : ndarray
+        Output times / s, shape (n_out,).
+    T : ndarray
+        Node temperatures / degC, shape (n_out, number of nodes).
+
+    Raises
+    ------
+    RuntimeError
+        If the integrator fails.
+    """
     from scipy.integrate import solve_ivp
 
     y0 = (np.full(len(net.nodes), net.boundaries["ambient"]) if T0 is None else np.asarray(T0, float))
@@ -290,7 +440,22 @@ def warm_up(net: Network, t_end: float, T0: Sequence[float] | None = None, n_out
 # -- laws ---------------------------------------------------------------------------------------
 def cylinder_wall_resistance(r_inner: float, r_outer: float, conductivity: float, length: float) -> float:
     """Radial conduction through a cylindrical wall, R = ln(r2/r1) / (2 pi k L), K/W
-    (Incropera & DeWitt, Fundamentals of Heat and Mass Transfer, ch. 3)."""
+    (Incropera & DeWitt, Fundamentals of Heat and Mass Transfer, ch. 3).
+
+    Parameters
+    ----------
+    r_inner, r_outer : float
+        Inner and outer radius / m.
+    conductivity : float
+        Thermal conductivity / (W/(m K)).
+    length : float
+        Axial length / m.
+
+    Returns
+    -------
+    float
+        Thermal resistance / (K/W).
+    """
     return math.log(r_outer / r_inner) / (2.0 * math.pi * conductivity * length)
 
 
@@ -298,7 +463,26 @@ def flat_plate_h(speed: float, length: float, conductivity: float, kinematic_vis
                  prandtl: float) -> float:
     """Mean heat transfer coefficient of a flat plate of length x in parallel flow, W/(m^2 K):
     laminar Nu = 0.664 Re^1/2 Pr^1/3 (the average of the local 0.332 Re_x^1/2 Pr^1/3), mixed
-    (0.037 Re^0.8 - 871) Pr^1/3 above Re = 5e5 (Incropera & DeWitt, ch. 7)."""
+    (0.037 Re^0.8 - 871) Pr^1/3 above Re = 5e5 (Incropera & DeWitt, ch. 7).
+
+    Parameters
+    ----------
+    speed : float
+        Free-stream speed relative to the plate / (m/s); its sign is ignored.
+    length : float
+        Plate length in the flow direction / m.
+    conductivity : float
+        Fluid thermal conductivity / (W/(m K)).
+    kinematic_viscosity : float
+        Fluid kinematic viscosity / (m^2/s).
+    prandtl : float
+        Fluid Prandtl number / -.
+
+    Returns
+    -------
+    float
+        Mean heat transfer coefficient / (W/(m^2 K)).
+    """
     re = abs(speed) * length / kinematic_viscosity
     if re <= FLAT_PLATE_TRANSITION_RE:
         nu = FLAT_PLATE_LAMINAR_AVG * math.sqrt(re) * prandtl ** (1.0 / 3.0)
@@ -309,7 +493,24 @@ def flat_plate_h(speed: float, length: float, conductivity: float, kinematic_vis
 
 def hertz_half_width(load: float, length: float, radius_x: float, e_star: float) -> float:
     """Half-width of a Hertz line contact, b = sqrt(4 w R / (pi E*)), w = Q / l, m
-    (Johnson, Contact Mechanics, eq. 4.43)."""
+    (Johnson, Contact Mechanics, eq. 4.43).
+
+    Parameters
+    ----------
+    load : float
+        Contact load Q / N.
+    length : float
+        Contact length l / m.
+    radius_x : float
+        Reduced radius R / m.
+    e_star : float
+        Contact modulus E* / Pa.
+
+    Returns
+    -------
+    float
+        Half-width b / m; 0 for a load <= 0.
+    """
     if load <= 0.0:
         return 0.0
     return math.sqrt(4.0 * load / length * radius_x / (math.pi * e_star))
@@ -320,7 +521,26 @@ def moving_band_conductance(half_width: float, length: float, speed: float, cond
     """Conductance from a band contact (half-width b, length l) into a surface sweeping past it at
     ``speed`` (high Peclet number): a surface point sees a uniform flux q for t_c = 2 b / V, rises
     by 2 q sqrt(kappa t / pi) / k (semi-infinite solid, Carslaw & Jaeger), so its mean over the band
-    is (4/3) q sqrt(2 b kappa / (pi V)) / k and G = Q / dT = (3/2) l k sqrt(pi V b / (2 kappa)), W/K."""
+    is (4/3) q sqrt(2 b kappa / (pi V)) / k and G = Q / dT = (3/2) l k sqrt(pi V b / (2 kappa)), W/K.
+
+    Parameters
+    ----------
+    half_width : float
+        Band half-width b / m.
+    length : float
+        Band length l / m.
+    speed : float
+        Surface speed V relative to the band / (m/s).
+    conductivity : float
+        Thermal conductivity k of the body / (W/(m K)).
+    diffusivity : float
+        Thermal diffusivity kappa of the body / (m^2/s).
+
+    Returns
+    -------
+    float
+        Conductance / (W/K); 0 when ``half_width`` or ``speed`` is not > 0.
+    """
     if half_width <= 0.0 or speed <= 0.0:
         return 0.0
     return 1.5 * length * conductivity * math.sqrt(math.pi * speed * half_width / (2.0 * diffusivity))
@@ -329,7 +549,20 @@ def moving_band_conductance(half_width: float, length: float, speed: float, cond
 def blok_partition(effusivity_1: float, speed_1: float, effusivity_2: float, speed_2: float) -> float:
     """Share of a contact's heat that enters body 1: equal mean flash temperatures of both surfaces
     (Blok 1937) with the high-Peclet band law above give e_1 sqrt(V_1) / (e_1 sqrt(V_1) + e_2 sqrt(V_2)),
-    e = sqrt(k rho c) the thermal effusivity.  Equal share when neither surface moves."""
+    e = sqrt(k rho c) the thermal effusivity.  Equal share when neither surface moves.
+
+    Parameters
+    ----------
+    effusivity_1, effusivity_2 : float
+        Thermal effusivities sqrt(k rho c) of both bodies / (W s^0.5/(m^2 K)).
+    speed_1, speed_2 : float
+        Their surface speeds relative to the contact / (m/s) (negative taken as 0).
+
+    Returns
+    -------
+    float
+        Share / - of the heat entering body 1, in [0, 1].
+    """
     a = effusivity_1 * math.sqrt(max(speed_1, 0.0))
     b = effusivity_2 * math.sqrt(max(speed_2, 0.0))
     return 0.5 if a + b == 0.0 else a / (a + b)
@@ -337,7 +570,26 @@ def blok_partition(effusivity_1: float, speed_1: float, effusivity_2: float, spe
 
 def fin_conductance(h: float, perimeter: float, conductivity: float, area: float, length: float) -> float:
     """Fin with adiabatic tip: G = sqrt(h P k A_c) tanh(m L), m = sqrt(h P / (k A_c)), W/K
-    (Incropera & DeWitt, Table 3.4, case B)."""
+    (Incropera & DeWitt, Table 3.4, case B).
+
+    Parameters
+    ----------
+    h : float
+        Heat transfer coefficient / (W/(m^2 K)).
+    perimeter : float
+        Fin perimeter P / m.
+    conductivity : float
+        Thermal conductivity k / (W/(m K)).
+    area : float
+        Cross-section A_c / m^2.
+    length : float
+        Fin length L / m.
+
+    Returns
+    -------
+    float
+        Conductance from the fin base / (W/K); 0 when ``h`` or ``length`` is not > 0.
+    """
     if h <= 0.0 or length <= 0.0:
         return 0.0
     m = math.sqrt(h * perimeter / (conductivity * area))
@@ -347,7 +599,22 @@ def fin_conductance(h: float, perimeter: float, conductivity: float, area: float
 def parker_oil_fraction(flow_l_min: float, speed_rpm: float, pitch_diameter_m: float) -> float:
     """Oil volume fraction of the cavity mist under jet lubrication, X = 1.2e5 W^0.37 / (n d_m^1.7)
     with W in cm^3/min, n in r/min, d_m in mm (Parker, NASA TP-2275, 1984, as quoted by Harris &
-    Kotzalas 2007); capped at 1."""
+    Kotzalas 2007); capped at 1.
+
+    Parameters
+    ----------
+    flow_l_min : float
+        Oil flow / (L/min).
+    speed_rpm : float
+        Inner-ring speed / (r/min).
+    pitch_diameter_m : float
+        Pitch diameter / m.
+
+    Returns
+    -------
+    float
+        Oil volume fraction / -, in [0, 1]; 0 without flow or speed.
+    """
     if flow_l_min <= 0.0 or speed_rpm <= 0.0:
         return 0.0
     w = flow_l_min * 1.0e3
@@ -368,6 +635,18 @@ class OperatingState:
 
     @classmethod
     def from_summary(cls, s: dict[str, Any]) -> OperatingState:
+        """The operating state of a run's summary.
+
+        Parameters
+        ----------
+        s : dict of str to Any
+            ``run_case``'s summary (``dissipated_power_W`` / W, speeds / (rad/s), ``roller_mean_force_N`` / N).
+
+        Returns
+        -------
+        OperatingState
+            Inner speed the mean of the recorded minimum and maximum / (rad/s).
+        """
         return cls(dissipated_power_W={k: float(v) for k, v in s["dissipated_power_W"].items()},
                    inner_speed_rad_s=float(np.mean(s["inner_ring_speed_rad_s"])),
                    cage_speed_rad_s=float(s["cage_speed_rad_s"]),
@@ -428,7 +707,20 @@ def _geometry(p: BearingParams, d: Derived, tp: ThermalParams, oil_fraction: flo
 
 
 def surface_speeds(st: OperatingState, geo: NetworkGeometry) -> dict[str, float]:
-    """Speeds of the surfaces relative to the contacts (which travel with the cage), m/s."""
+    """Speeds of the surfaces relative to the contacts (which travel with the cage), m/s.
+
+    Parameters
+    ----------
+    st : OperatingState
+        Powers / W, speeds / (rad/s) and loads / N of a dynamics run.
+    geo : NetworkGeometry
+        Radii / m of the network's bodies.
+
+    Returns
+    -------
+    dict of str to float
+        ``inner_ring``, ``outer_ring`` and ``roller`` surface speeds / (m/s).
+    """
     wc = st.cage_speed_rad_s
     return {"inner_ring": abs(st.inner_speed_rad_s - wc) * geo.r_in,
             "outer_ring": abs(wc) * geo.r_out,
@@ -440,7 +732,24 @@ def heat_sources(p: BearingParams, tp: ThermalParams, st: OperatingState, geo: N
 
     Raceways: Blok's partition between ring and roller with the surface speeds relative to the
     contact; pocket: ``pocket_heat_to_roller`` to the rollers, the rest to the cage; guide land:
-    ``guide_heat_to_cage`` to the cage, the rest to the guiding ring; churning: the cavity oil."""
+    ``guide_heat_to_cage`` to the cage, the rest to the guiding ring; churning: the cavity oil.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    tp : ThermalParams
+        The network's materials and laws (SI).
+    st : OperatingState
+        Powers / W, speeds / (rad/s) and loads / N of a dynamics run.
+    geo : NetworkGeometry
+        Radii / m of the network's bodies.
+
+    Returns
+    -------
+    dict of str to float
+        Heat source / W per node of ``NODES``.
+    """
     diss = st.dissipated_power_W
     v = surface_speeds(st, geo)
     e_s = math.sqrt(tp.steel_conductivity * p.materials.rings.density * tp.steel_specific_heat)
@@ -463,7 +772,18 @@ def heat_sources(p: BearingParams, tp: ThermalParams, st: OperatingState, geo: N
 
 def oil_viscosity_default(p: BearingParams) -> Callable[[float], float]:
     """The lubricant's own law, eta(T / degC) / (Pa s): :func:`~vpocket_crb.models.params.derived.reynolds_viscosity`
-    (Table 3's beta about the lubricant's reference temperature)."""
+    (Table 3's beta about the lubricant's reference temperature).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+
+    Returns
+    -------
+    callable
+        ``eta(T_degC)`` / (Pa s).
+    """
     return functools.partial(reynolds_viscosity, p.lubricant)
 
 
@@ -474,7 +794,35 @@ def bearing_network(p: BearingParams, d: Derived, tp: ThermalParams, supply: Oil
 
     ``viscosity(T_degC)`` gives the oil's dynamic viscosity (Pa s) for the convection to the cavity
     fluid and the EHL film's conduction; default the lubricant's Reynolds law.  ``oil_fraction`` is
-    the mist's oil volume fraction (default ``p.lubricant.oil_volume_fraction``)."""
+    the mist's oil volume fraction (default ``p.lubricant.oil_volume_fraction``).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    d : Derived
+        Its derived data.
+    tp : ThermalParams
+        The network's materials and laws (SI).
+    supply : OilSupply
+        Oil supply and surroundings.
+    st : OperatingState
+        Powers / W, speeds / (rad/s) and loads / N of a dynamics run.
+    viscosity : callable, optional
+        ``viscosity(T_degC)`` / (Pa s).
+    oil_fraction : float, optional
+        Oil volume fraction / - of the mist.
+
+    Returns
+    -------
+    Network
+        The network: nodes ``NODES``, capacities / (J/K), edges, boundary temperatures / degC and sources / W.
+
+    Raises
+    ------
+    ParameterError
+        If the housing is not larger than the bearing's outside diameter.
+    """
     g = p.geometry
     lub = p.lubricant
     eta = oil_viscosity_default(p) if viscosity is None else viscosity
