@@ -86,7 +86,20 @@ class Coupling:
 def viscosity_law(p: BearingParams, coupling: Coupling) -> Callable[[float], float]:
     """eta(T / degC) / (Pa s).  Reynolds: eta0 exp(-beta (T - T0)).  Vogel: A exp(B / (T + C)) with
     B = beta (T0 + C)^2 and A = eta0 exp(-B / (T0 + C)), so that both laws agree in value and
-    slope d ln(eta)/dT = -beta at the reference temperature T0 and Vogel's flattens above it."""
+    slope d ln(eta)/dT = -beta at the reference temperature T0 and Vogel's flattens above it.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    coupling : Coupling
+        The law (``"reynolds"`` or ``"vogel"``) and Vogel's constant C / degC.
+
+    Returns
+    -------
+    callable
+        ``eta(T_degC)`` / (Pa s).
+    """
     lub = p.lubricant
     eta0, beta, t0 = lub.viscosity, lub.temperature_viscosity, lub.reference_temperature_C
     if coupling.law == "reynolds":
@@ -101,7 +114,21 @@ def apply_supply(p: BearingParams, supply: OilSupply) -> BearingParams:
     """The model parameters that depend on the oil supply (docs/thermal.md, "Oil supply"):
     the mist's oil volume fraction behind the churning drag (jet: Parker's correlation; oil-air:
     oil volume flow / (oil + air volume flow), droplets carried without slip) and, for oil-air, the
-    starved pocket film (Couette coefficient times ``starved_couette_fraction``)."""
+    starved pocket film (Couette coefficient times ``starved_couette_fraction``).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    supply : OilSupply
+        Oil flow / (L/min), air flow / (NL/min) and mode.
+
+    Returns
+    -------
+    BearingParams
+        The parameters with ``lubricant.oil_volume_fraction`` / - (and for oil-air the pocket's
+        Couette coefficient / -) replaced.
+    """
     dm = 0.5 * (p.geometry.bore_diameter + p.geometry.outside_diameter)
     if supply.mode == "jet":
         x = parker_oil_fraction(supply.flow_l_min, p.operating.inner_speed_rpm, dm)
@@ -114,7 +141,22 @@ def apply_supply(p: BearingParams, supply: OilSupply) -> BearingParams:
 
 def with_film_temperature(p: BearingParams, temperature_C: float, eta: Callable[[float], float]) -> BearingParams:
     """Parameters whose viscosity is eta(T) at the film temperature T: the lubricant's viscosity
-    becomes eta(T), quoted at T (so that models.params.derived.viscosity_at returns it unchanged)."""
+    becomes eta(T), quoted at T (so that models.params.derived.viscosity_at returns it unchanged).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    temperature_C : float
+        Film temperature T / degC.
+    eta : callable
+        ``eta(T_degC)`` / (Pa s).
+
+    Returns
+    -------
+    BearingParams
+        The parameters with viscosity / (Pa s), reference and operating temperature / degC replaced.
+    """
     return p.replace(lubricant=dataclasses.replace(p.lubricant, viscosity=eta(temperature_C),
                                                    reference_temperature_C=temperature_C,
                                                    temperature_C=temperature_C))
@@ -123,7 +165,22 @@ def with_film_temperature(p: BearingParams, temperature_C: float, eta: Callable[
 def film_temperature(p: BearingParams, temps: dict[str, float], diss: dict[str, float]) -> float:
     """Power-weighted mean temperature of the films that carry the kernel's viscosity: the pocket
     films (mean of rollers and cage) weighted by the pocket power, the guide-land film (mean of cage
-    and guiding ring) by the guide power; the cavity oil if both powers vanish."""
+    and guiding ring) by the guide power; the cavity oil if both powers vanish.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    temps : dict of str to float
+        Node temperatures / degC (``rollers``, ``cage``, ``inner_ring``, ``outer_ring``, ``oil``).
+    diss : dict of str to float
+        Dissipated power / W per component (``pocket``, ``cage_guide`` are read; negative taken as 0).
+
+    Returns
+    -------
+    float
+        Film temperature / degC.
+    """
     ring = "inner_ring" if p.guide.guidance == "inner" else "outer_ring"
     t_pocket = 0.5 * (temps["rollers"] + temps["cage"])
     t_guide = 0.5 * (temps["cage"] + temps[ring])
@@ -148,7 +205,25 @@ class ThermalResult:
 
 
 def slowest_time_constant(net: Network) -> float:
-    """1 / smallest eigenvalue of C^-1 K at the steady conductances, s."""
+    """1 / smallest eigenvalue of C^-1 K at the steady conductances, s.
+
+    Parameters
+    ----------
+    net : Network
+        The network (capacities / (J/K)).
+
+    Returns
+    -------
+    float
+        Time constant / s.
+
+    Raises
+    ------
+    ValueError
+        If a node has no path to a boundary.
+    RuntimeError
+        If the steady state does not converge.
+    """
     T = np.array(list(steady_state(net).temperatures_C.values()))
     K, _ = net.linear_system(net.conductances(T))
     lam = np.linalg.eigvals(K / net.capacity[:, None])
@@ -165,7 +240,37 @@ def rebalanced_state(params: BearingParams, q: np.ndarray, v: np.ndarray, step: 
     steady_start.py) would make the run drift for a long time.  So the balance is found again as
     in models.run.steady_start, from the previous state: the net torque on the set over short bursts of
     the ODE model, the root over the cage speed by the secant method (speeds scaled about the
-    previous state), then a short settling run.  Returns (q0, v0, log)."""
+    previous state), then a short settling run.  Returns (q0, v0, log).
+
+    Parameters
+    ----------
+    params : BearingParams
+        The new parameters (SI).
+    q, v : ndarray
+        Previous absolute coordinates (m, rad) and velocities (m/s, rad/s).
+    step : float
+        RK4 step of the ODE model / s.
+    burst, settle : float
+        Burst duration / s and the part / s before the torque fit.
+    settle_run : float
+        Settling run / s after the root.
+    rtol : float
+        Relative change / - of the cage speed that stops the secant iteration.
+    max_iter : int
+        Most secant steps.
+
+    Returns
+    -------
+    q0, v0 : ndarray
+        The restart state (m, rad; m/s, rad/s).
+    log : dict of str to Any
+        Bursts run, cage speed / (rad/s), simulated and wall time / s.
+
+    Raises
+    ------
+    RuntimeError
+        If the settling run diverges.
+    """
     from vpocket_crb.models.engines.ode_model import OdeBearing, _rk4_steps
     from vpocket_crb.models.run.steady_start import _burst, _scale_set_speed
 
@@ -206,7 +311,37 @@ def run_thermal_case(params: BearingParams, tp: ThermalParams | None = None, sup
     t_end, ...); the first iteration uses its start, later ones restart from the last recorded
     state, re-balanced for the new viscosity (:func:`rebalanced_state`).  ``warm_up_s``: length
     of the warm-up transient (default 5 slowest time constants).
-    Returns (summary of the last iteration with the thermal keys, its arrays, its model, result)."""
+    Returns (summary of the last iteration with the thermal keys, its arrays, its model, result).
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing and its operating point (SI).
+    tp : ThermalParams, optional
+        Network materials and laws; defaults.
+    supply : OilSupply, optional
+        Oil supply and surroundings; defaults.
+    coupling : Coupling, optional
+        Viscosity law and iteration settings; defaults.
+    warm_up_s : float, optional
+        Warm-up duration / s.
+    log : callable, optional
+        Receives one line of text per iteration.
+    **run_kwargs : Any
+        Keyword arguments of ``run_case`` (step / s, t_end / s, ...).
+
+    Returns
+    -------
+    summary : dict of str to Any
+        ``run_case``'s summary of the last iteration plus ``thermal_summary``'s keys, with its status.
+    arrays : dict of str to ndarray
+        The last iteration's recording.
+    model : ExudynBearing or OdeBearing
+        The last iteration's model.
+    result : ThermalResult
+        Steady state, network, iteration history, film temperature / degC, viscosity / (Pa s) and the
+        warm-up transient (t / s, T / degC).
+    """
     from vpocket_crb.models.run.case import run_case
 
     t_wall = time.perf_counter()
@@ -273,7 +408,25 @@ def run_thermal_case(params: BearingParams, tp: ThermalParams | None = None, sup
 
 
 def thermal_summary(res: ThermalResult, supply: OilSupply, tp: ThermalParams, coupling: Coupling) -> dict[str, Any]:
-    """The summary.json keys of a thermal run."""
+    """The summary.json keys of a thermal run.
+
+    Parameters
+    ----------
+    res : ThermalResult
+        The coupled result.
+    supply : OilSupply
+        The oil supply.
+    tp : ThermalParams
+        The network's parameters.
+    coupling : Coupling
+        The coupling settings.
+
+    Returns
+    -------
+    dict of str to Any
+        Temperatures / degC, heat flows and sources / W, conductances / (W/K), the iteration history,
+        times / s, the viscosity at the film / (Pa s) and the inputs.
+    """
     ss = res.steady
     return {
         "temperatures_C": ss.temperatures_C,
@@ -316,6 +469,22 @@ def check_thermal_admissible(p: BearingParams, tp: Any, supply: Any, coupling: A
     ``models.params.admissibility.THERMAL_BOUNDS``, the housing around the bearing, the cavity not
     flooded solid, and the viscosity law of ``coupling`` finite over every temperature the coupled run
     can reach (from the coldest boundary to ``models.params.admissibility.MAX_RUN_TEMPERATURE_C``).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    tp : ThermalParams
+        The network's parameters.
+    supply : OilSupply
+        The oil supply.
+    coupling : Coupling
+        The viscosity law.
+
+    Raises
+    ------
+    ParameterError
+        If an input is outside its admissible range (the message names it).
     """
     for obj in (supply, tp):
         for f in dataclasses.fields(obj):
