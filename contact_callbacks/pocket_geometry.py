@@ -36,6 +36,16 @@ def v_wall_normals(alpha, beta):
     a: (+sin a, +cos a)  leading, outer     c: (-sin a, +cos a)  trailing, outer
     b: (+sin b, -cos b)  leading, inner     d: (-sin b, -cos b)  trailing, inner
     (The paper's gamma_a and gamma_c coincide when kappa_c + tau_i = 0; these do not.)
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Wall inclinations / rad.
+
+    Returns
+    -------
+    tuple of four (float, float)
+        (n_t, n_r) / - of walls a, b, c, d.
     """
     sa, ca, sb, cb = np.sin(alpha), np.cos(alpha), np.sin(beta), np.cos(beta)
     return ((sa, ca), (sb, -cb), (-sa, ca), (-sb, -cb))
@@ -44,7 +54,22 @@ def v_wall_normals(alpha, beta):
 @register_jitable
 def flat_wall_gap(s_t, s_r, n_t, n_r, clearance):
     """Gap from a roller at offset s to the flat wall with normal n at distance r + sigma:
-    h = sigma - s . n (the roller radius cancels)."""
+    h = sigma - s . n (the roller radius cancels).
+
+    Parameters
+    ----------
+    s_t, s_r : float or ndarray
+        Roller-centre offset from the pocket centre, circumferential and radial / m.
+    n_t, n_r : float
+        Unit normal of the wall / -.
+    clearance : float
+        Pocket clearance sigma / m.
+
+    Returns
+    -------
+    float or ndarray
+        Gap h / m (negative: overlap).
+    """
     return clearance - (s_t * n_t + s_r * n_r)
 
 
@@ -76,7 +101,28 @@ def arc_wall(s_t, s_r, side, radius, clearance, lim_out, lim_in):
     [-lim_in, +lim_out] from the side's circumferential axis.  With E the point of the arc
     closest to the roller centre (the clipped direction of s), gap = |E - s| - radius and
     n = (E - s) / |E - s|; inside the span this is gap = sigma - |s|, n = s / |s|.
-    Returns (gap, n_t, n_r)."""
+    Returns (gap, n_t, n_r).
+
+    Parameters
+    ----------
+    s_t, s_r : float or ndarray
+        Roller-centre offset from the pocket centre, circumferential and radial / m.
+    side : float
+        +1 leading arc, -1 trailing arc.
+    radius : float
+        Roller radius r / m.
+    clearance : float
+        Pocket clearance sigma / m.
+    lim_out, lim_in : float
+        Angular extent of the arc outwards and inwards from the side's circumferential axis / rad.
+
+    Returns
+    -------
+    gap : float
+        Gap / m (negative: overlap).
+    n_t, n_r : float
+        Unit normal / - from the roller centre towards E.
+    """
     gap, n_t, n_r, _, _ = _arc_closest(s_t, s_r, side, radius, clearance, lim_out, lim_in)
     return gap, n_t, n_r
 
@@ -94,7 +140,26 @@ def arc_film_shape(ecc, beyond, radius, arc_radius):
       rho = sqrt(r^2 - e^2 sin^2 D).
     Inside the span (D = 0): g = 0, 1/R_eq = e (r + e) / (r R_a^2), e = sigma - h: at contact
     (e = sigma) the conformal 1/r - 1/R_a = sigma / (r R_a); centred (e = 0) a uniform film;
-    for a flat wall (R_a -> infinity, e = R_a - r - h) 1/r."""
+    for a flat wall (R_a -> infinity, e = R_a - r - h) 1/r.
+
+    Parameters
+    ----------
+    ecc : float
+        Eccentricity e = |s| / m.
+    beyond : float
+        Angle D / rad of s beyond the arc's end (0 inside the span).
+    radius : float
+        Roller radius r / m.
+    arc_radius : float
+        Arc radius R_a / m.
+
+    Returns
+    -------
+    slope : float
+        Gap slope g / - along the arc at E.
+    curvature : float
+        Second derivative h'' / (1/m) of the gap at E.
+    """
     sd = np.sin(beyond)
     cd = np.cos(beyond)
     rho = np.sqrt(np.maximum(radius * radius - ecc * ecc * sd * sd, 1e-30))
@@ -112,7 +177,34 @@ def arc_wall_film(s_t, s_r, side, radius, clearance, lim_out, lim_in):
     the contact tangent t = e_z x n and along -t (for the leading arc, side +1, +t runs towards
     the inner end, for the trailing arc towards the outer end); beyond the span E is an end
     point and one extent is 0.  slope, curvature: ``arc_film_shape`` (gap h + g x + h'' x^2/2
-    along the arc from E).  Returns (gap, n_t, n_r, span_plus, span_minus, slope, curvature)."""
+    along the arc from E).  Returns (gap, n_t, n_r, span_plus, span_minus, slope, curvature).
+
+    Parameters
+    ----------
+    s_t, s_r : float or ndarray
+        Roller-centre offset from the pocket centre, circumferential and radial / m.
+    side : float
+        +1 leading arc, -1 trailing arc.
+    radius : float
+        Roller radius r / m.
+    clearance : float
+        Pocket clearance sigma / m.
+    lim_out, lim_in : float
+        Angular extent of the arc outwards and inwards from the side's circumferential axis / rad.
+
+    Returns
+    -------
+    gap : float
+        Gap / m.
+    n_t, n_r : float
+        Unit normal / -.
+    span_plus, span_minus : float
+        Arc lengths / m from E to the arc's ends along +t and -t.
+    slope : float
+        Gap slope / - at E.
+    curvature : float
+        h'' / (1/m) at E.
+    """
     gap, n_t, n_r, ang_c, beyond = _arc_closest(s_t, s_r, side, radius, clearance, lim_out, lim_in)
     big_r = radius + clearance
     to_inner = big_r * (ang_c + lim_in)
@@ -124,7 +216,24 @@ def arc_wall_film(s_t, s_r, side, radius, clearance, lim_out, lim_in):
 
 
 def v_pocket_gaps(s_t, s_r, alpha, beta, clearance):
-    """Gaps (4, ...) and normals (4, 2, ...) of walls a, b, c, d for roller offsets s."""
+    """Gaps (4, ...) and normals (4, 2, ...) of walls a, b, c, d for roller offsets s.
+
+    Parameters
+    ----------
+    s_t, s_r : float or ndarray
+        Roller-centre offset from the pocket centre, circumferential and radial / m.
+    alpha, beta : float
+        Wall inclinations / rad.
+    clearance : float
+        Pocket clearance sigma / m.
+
+    Returns
+    -------
+    gaps : ndarray
+        Gap / m per wall, shape (4, ...) (shape of ``s_t``).
+    normals : ndarray
+        Unit normals (n_t, n_r) / - per wall, shape (4, 2, ...).
+    """
     normals = v_wall_normals(alpha, beta)
     gaps = np.array([flat_wall_gap(s_t, s_r, nt, nr, clearance) for nt, nr in normals])
     nvec = np.array([[nt * np.ones_like(np.asarray(s_t, float)), nr * np.ones_like(np.asarray(s_t, float))]
@@ -134,7 +243,24 @@ def v_pocket_gaps(s_t, s_r, alpha, beta, clearance):
 
 def v_pocket_outline(alpha, beta, radius, clearance, extent):
     """Polyline points (t, r) of the four walls for drawing: each wall is drawn as a segment
-    of the given half length around its tangent point with a centred roller."""
+    of the given half length around its tangent point with a centred roller.
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Wall inclinations / rad.
+    radius : float
+        Roller radius r / m.
+    clearance : float
+        Pocket clearance sigma / m.
+    extent : float
+        Half length of each drawn segment / m.
+
+    Returns
+    -------
+    list of ndarray
+        Per wall a, b, c, d the two end points (t, r) / m, shape (2, 2).
+    """
     segs = []
     big_r = radius + clearance
     for nt, nr in v_wall_normals(alpha, beta):
