@@ -19,7 +19,20 @@ MARTIN_COEFFICIENT = 2.45  # Martin (1916): W/l = 4.9 eta U R / h with U = (u1 +
 
 
 def positive_power(x, exponent):
-    """max(x, 0) ** exponent (the power of an interference, zero when separated)."""
+    """max(x, 0) ** exponent (the power of an interference, zero when separated).
+
+    Parameters
+    ----------
+    x : float or ndarray
+        Interference (any unit, e.g. m).
+    exponent : float
+        Exponent / -.
+
+    Returns
+    -------
+    float or ndarray
+        max(x, 0) ** exponent, in the unit of x to that power.
+    """
     return np.maximum(x, 0.0) ** exponent
 
 
@@ -40,7 +53,24 @@ def _positive_power_compiled(x, exponent):
 @register_jitable
 def hertz_lee_wang(delta, delta_dot, stiffness, damping):
     """Eq. (6): F = K d^(10/9) + C d^(10/9) d', zero when separated (d <= 0), and never
-    pulling (F >= 0) while the bodies part quickly (Lee & Wang 1983 damping)."""
+    pulling (F >= 0) while the bodies part quickly (Lee & Wang 1983 damping).
+
+    Parameters
+    ----------
+    delta : float or ndarray
+        Interference d / m (<= 0: separated).
+    delta_dot : float or ndarray
+        d' / (m/s).
+    stiffness : float
+        K / (N/m^(10/9)).
+    damping : float
+        C / (N s/m^(19/9)).
+
+    Returns
+    -------
+    float or ndarray
+        Normal force F / N, >= 0.
+    """
     dn = positive_power(delta, HERTZ_EXPONENT)
     return np.maximum(stiffness * dn + damping * dn * delta_dot, 0.0)
 
@@ -48,7 +78,26 @@ def hertz_lee_wang(delta, delta_dot, stiffness, damping):
 @register_jitable
 def hertz_forces(delta, delta_dot, stiffness, damping):
     """(``hertz_lee_wang``, ``hertz_elastic_force``) of one contact from one power of the
-    interference (the same values, half the library calls)."""
+    interference (the same values, half the library calls).
+
+    Parameters
+    ----------
+    delta : float or ndarray
+        Interference d / m (<= 0: separated).
+    delta_dot : float or ndarray
+        d' / (m/s).
+    stiffness : float
+        K / (N/m^(10/9)).
+    damping : float
+        C / (N s/m^(19/9)).
+
+    Returns
+    -------
+    force : float or ndarray
+        Normal force with damping / N, >= 0.
+    elastic : float or ndarray
+        Its elastic part K d^(10/9) / N.
+    """
     dn = positive_power(delta, HERTZ_EXPONENT)
     return np.maximum(stiffness * dn + damping * dn * delta_dot, 0.0), stiffness * dn
 
@@ -83,7 +132,20 @@ def hertz_elastic_force(delta, stiffness):
 
 @register_jitable
 def hertz_elastic_energy(delta, stiffness):
-    """V = K d^(19/9) / (19/9): the elastic energy stored in a Hertz line contact."""
+    """V = K d^(19/9) / (19/9): the elastic energy stored in a Hertz line contact.
+
+    Parameters
+    ----------
+    delta : float or ndarray
+        Interference d / m (<= 0: separated).
+    stiffness : float
+        K / (N/m^(10/9)).
+
+    Returns
+    -------
+    float or ndarray
+        Elastic energy V / J.
+    """
     return stiffness * positive_power(delta, HERTZ_EXPONENT + 1.0) / (HERTZ_EXPONENT + 1.0)
 
 
@@ -98,6 +160,11 @@ def regularised_sign(u, v_reg):
     v_reg : float
         Regularisation speed / (m/s).
 
+    Returns
+    -------
+    float or ndarray
+        Smooth sign / -, in (-1, 1).
+
     Examples
     --------
     >>> float(regularised_sign(3.0, 4.0)), float(regularised_sign(-3.0, 4.0))
@@ -107,7 +174,22 @@ def regularised_sign(u, v_reg):
 
 
 def scaled_sign(force, u, v_reg):
-    """force * regularised_sign(u, v_reg): a friction force of magnitude ``force``."""
+    """force * regularised_sign(u, v_reg): a friction force of magnitude ``force``.
+
+    Parameters
+    ----------
+    force : float or ndarray
+        Friction force magnitude / N.
+    u : float or ndarray
+        Slip speed / (m/s).
+    v_reg : float
+        Regularisation speed / (m/s).
+
+    Returns
+    -------
+    float or ndarray
+        Friction force / N, signed like ``u``.
+    """
     return force * regularised_sign(u, v_reg)
 
 
@@ -161,7 +243,26 @@ def traction_coefficient(u, a, b, c, d, v_reg):
 @register_jitable
 def martin_load(viscosity, u_sum, radius, length, gap):
     """Hydrodynamic load of a rigid cylinder on a plane, fully flooded (Martin 1916):
-    W = 2.45 eta |u1 + u2| R l / h.  Corrected eq. (4): the gap h, not the threshold."""
+    W = 2.45 eta |u1 + u2| R l / h.  Corrected eq. (4): the gap h, not the threshold.
+
+    Parameters
+    ----------
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    u_sum : float or ndarray
+        Sum of the surface speeds u1 + u2 / (m/s); its sign is ignored.
+    radius : float
+        Cylinder radius R / m.
+    length : float
+        Contact length l / m.
+    gap : float or ndarray
+        Minimum film gap h / m (> 0).
+
+    Returns
+    -------
+    float or ndarray
+        Hydrodynamic load W / N.
+    """
     return MARTIN_COEFFICIENT * viscosity * np.abs(u_sum) * radius * length / gap
 
 
@@ -170,7 +271,28 @@ def couette_shear(viscosity, length, radius, gap, u_slide, coefficient):
     """Viscous (Couette) shear force of the film between a cylinder and a plane:
     F = eta l du * Int dx / h(x),  h = h0 + x^2 / (2R)  =>  Int = pi sqrt(2R/h0) over the
     fully flooded film.  ``coefficient`` replaces pi for a partly flooded film.  Corrected
-    eq. (5) (signed like u_slide)."""
+    eq. (5) (signed like u_slide).
+
+    Parameters
+    ----------
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    length : float
+        Contact length l / m.
+    radius : float
+        Cylinder radius R / m.
+    gap : float or ndarray
+        Minimum film gap h0 / m (> 0).
+    u_slide : float or ndarray
+        Sliding speed du / (m/s).
+    coefficient : float
+        Replaces pi / - of the fully flooded film.
+
+    Returns
+    -------
+    float or ndarray
+        Shear force F / N, signed like ``u_slide``.
+    """
     return coefficient * viscosity * length * u_slide * np.sqrt(2.0 * radius / gap)
 
 
@@ -231,7 +353,18 @@ def reynolds_outlet(theta_in):
     G(t) = A(t) - A(t_i) - sin^2(t) [J2(t) - J2(t_i)] (G' = -sin 2t [J2(t) - J2(t_i)]).
     Martin's outlet X_e = tan(theta_e) = 0.4751 for theta_in = -pi/2.  Newton
     (REYNOLDS_NEWTON_STEPS) from a fitted start (error < 9e-5 rad): |error| < 1e-8 rad; the
-    load is stationary in the outlet position, so its error is ~1e-16."""
+    load is stationary in the outlet position, so its error is ~1e-16.
+
+    Parameters
+    ----------
+    theta_in : float or ndarray
+        Inlet angle arctan(x_in/b) / rad, in [-pi/2, 0].
+
+    Returns
+    -------
+    float or ndarray
+        Outlet angle theta_e / rad, in [0, pi/2).
+    """
     s_i = np.sin(theta_in)
     c_i = np.cos(theta_in)
     return _reynolds_outlet(theta_in, _film_j2(theta_in, s_i, c_i), _film_a(theta_in, s_i, c_i))
@@ -273,7 +406,20 @@ _LOAD_NORM = MARTIN_COEFFICIENT / (12.0 * MARTIN_INTEGRAL_INF)
 @register_jitable
 def martin_load_fraction(theta_in, theta_out):
     """Load of the finite parabolic film as a fraction of Martin's fully flooded film
-    (1 for theta_in = -pi/2, theta_out >= arctan 0.4751; 0 for theta_in = 0)."""
+    (1 for theta_in = -pi/2, theta_out >= arctan 0.4751; 0 for theta_in = 0).
+
+    Parameters
+    ----------
+    theta_in : float or ndarray
+        Inlet angle / rad, <= 0.
+    theta_out : float or ndarray
+        Angle of the wall's end / rad, >= 0.
+
+    Returns
+    -------
+    float or ndarray
+        Load fraction / -.
+    """
     return _martin_integral(theta_in, theta_out) / MARTIN_INTEGRAL_INF
 
 
@@ -528,7 +674,30 @@ def conformal_film_load(viscosity, u_sum, length, gap, curvature, slope, span_pl
     slope = g >= 0 where the film ends at the wall's edge (0 inside the span), span_plus /
     span_minus (finite) the wall's extent along +t / -t from the minimum film; u_sum > 0
     entrains along +t, the inlet is then on the -t side.  A flat wall (curvature 1/r, g = 0,
-    spans -> infinity) gives ``martin_load``."""
+    spans -> infinity) gives ``martin_load``.
+
+    Parameters
+    ----------
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    u_sum : float or ndarray
+        Sum of the surface speeds u1 + u2 / (m/s).
+    length : float
+        Roller length l / m.
+    gap : float or ndarray
+        Minimum film gap h / m (> 0).
+    curvature : float or ndarray
+        1/R_eq / (1/m): the gap's second derivative along the wall.
+    slope : float or ndarray
+        Gap slope g / - where the film ends at the wall's edge (0 inside the span).
+    span_plus, span_minus : float or ndarray
+        The wall's extent / m along +t and -t from the minimum film.
+
+    Returns
+    -------
+    float or ndarray
+        Hydrodynamic load W / N, >= 0.
+    """
     load, _ = _conformal_film(u_sum, gap, curvature, slope, span_plus, span_minus)
     return viscosity * np.abs(u_sum) * length * load
 
@@ -540,7 +709,32 @@ def conformal_couette_shear(viscosity, length, gap, curvature, slope, span_plus,
     F = (k/pi) eta l du Int dx / (h + g x + x^2 / (2 R_eq)) over both extents,
     k = ``coefficient`` (pi: fully flooded).  Parabola (g = 0): each side is
     sqrt(2 R_eq / h) arctan(L / b); a flat unbounded wall gives ``couette_shear``; a uniform
-    film (R_eq -> infinity, g = 0): (k/pi) eta l du (L+ + L-) / h."""
+    film (R_eq -> infinity, g = 0): (k/pi) eta l du (L+ + L-) / h.
+
+    Parameters
+    ----------
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    length : float
+        Roller length l / m.
+    gap : float or ndarray
+        Minimum film gap h / m (> 0).
+    curvature : float or ndarray
+        1/R_eq / (1/m): the gap's second derivative along the wall.
+    slope : float or ndarray
+        Gap slope g / - where the film ends at the wall's edge (0 inside the span).
+    span_plus, span_minus : float or ndarray
+        The wall's extent / m along +t and -t from the minimum film.
+    u_slide : float or ndarray
+        Sliding speed du / (m/s).
+    coefficient : float
+        k / - (pi: fully flooded).
+
+    Returns
+    -------
+    float or ndarray
+        Shear force F / N, signed like ``u_slide``.
+    """
     _, integral = _conformal_film(1.0, gap, curvature, slope, span_plus, span_minus)
     return coefficient / np.pi * viscosity * length * u_slide * integral
 
@@ -557,6 +751,44 @@ def pocket_force(gap, gap_rate, u_sum, u_slide, threshold, stiffness, damping, v
     continuous where the regimes meet.
 
     Returns (normal force >= 0, tangential force signed like u_slide, asperity part F_c).
+
+    Parameters
+    ----------
+    gap : float or ndarray
+        Film gap h / m.
+    gap_rate : float or ndarray
+        dh/dt / (m/s).
+    u_sum : float or ndarray
+        Sum of the surface speeds u1 + u2 along the wall / (m/s) (entrainment).
+    u_slide : float or ndarray
+        Sliding speed / (m/s).
+    threshold : float
+        Film threshold Delta_cl / m below which asperities carry load.
+    stiffness : float
+        K / (N/m^(10/9)).
+    damping : float
+        C / (N s/m^(19/9)).
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    radius : float
+        Roller radius R / m.
+    length : float
+        Roller length l / m.
+    boundary_friction : float
+        mu_n / -.
+    couette_coefficient : float
+        k / - of the Couette law (pi: fully flooded).
+    v_reg : float
+        Regularisation speed of the friction sign / (m/s).
+
+    Returns
+    -------
+    f_n : float or ndarray
+        Normal force / N, >= 0.
+    f_t : float or ndarray
+        Tangential force / N, signed like ``u_slide``.
+    f_c : float or ndarray
+        Asperity part of the normal force / N.
     """
     f_c = hertz_lee_wang(threshold - gap, -gap_rate, stiffness, damping)
     h_eff = np.maximum(gap, threshold)
@@ -577,7 +809,32 @@ def short_bearing_forces(eps, eps_dot, omega_eff, viscosity, radius, land_width,
     with W = (omega_journal + omega_bush)/2 - whirl rate.  F_r pushes the journal back
     towards the bush centre, F_t acts at +90 deg from the eccentricity in the sense of W.
     For W = omega/2 and eps' = 0 this is the paper's F_e, F_o with eps = e / c.
-    Returns (F_r, F_t)."""
+    Returns (F_r, F_t).
+
+    Parameters
+    ----------
+    eps : float or ndarray
+        Eccentricity ratio e / c / -, in [0, 1).
+    eps_dot : float or ndarray
+        d eps / dt / (1/s).
+    omega_eff : float or ndarray
+        W / (rad/s).
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    radius : float
+        Land radius R / m.
+    land_width : float
+        Land width L / m.
+    clearance : float
+        Radial clearance c / m.
+
+    Returns
+    -------
+    f_r : float or ndarray
+        Radial force / N.
+    f_t : float or ndarray
+        Tangential force / N.
+    """
     k = viscosity * radius * land_width**3 / clearance**2
     one = 1.0 - eps * eps
     f_r = k * (2.0 * eps * eps * np.abs(omega_eff) / one**2
@@ -591,7 +848,28 @@ def short_bearing_forces(eps, eps_dot, omega_eff, viscosity, radius, land_width,
 def petroff_torque(viscosity, radius, land_width, clearance, eps, omega_rel):
     """Couette shear torque of an eccentric full film: T = 2 pi eta R^3 L dw / (c sqrt(1-eps^2))
     (Petroff's law with the eccentricity correction, Hamrock, Fundamentals of Fluid Film
-    Lubrication, ch. 10).  Acts against the relative speed dw on the faster surface."""
+    Lubrication, ch. 10).  Acts against the relative speed dw on the faster surface.
+
+    Parameters
+    ----------
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    radius : float
+        Land radius R / m.
+    land_width : float
+        Land width L / m.
+    clearance : float
+        Radial clearance c / m.
+    eps : float or ndarray
+        Eccentricity ratio / -, in [0, 1).
+    omega_rel : float or ndarray
+        Relative speed dw of the surfaces / (rad/s).
+
+    Returns
+    -------
+    float or ndarray
+        Torque T / (N m), signed like ``omega_rel``.
+    """
     return 2.0 * np.pi * viscosity * radius**3 * land_width * omega_rel / (clearance * np.sqrt(1.0 - eps * eps))
 
 
@@ -599,7 +877,26 @@ def petroff_torque(viscosity, radius, land_width, clearance, eps, omega_rel):
 def churning_drag(vx, vy, mixture_density, drag_coefficient, diameter, length):
     """Oil-air drag on a roller moving through the mist at velocity v (eq. 16 restored):
     F = -1/2 rho_e C_D D l |v| v, so the power lost is 1/2 rho_e C_D D l |v|^3 (the paper's
-    eq. 16 with its empirical exponent 1.95 -> 2 and the weight density nu/g -> rho_e)."""
+    eq. 16 with its empirical exponent 1.95 -> 2 and the weight density nu/g -> rho_e).
+
+    Parameters
+    ----------
+    vx, vy : float or ndarray
+        Roller velocity through the mist / (m/s).
+    mixture_density : float
+        Density rho_e of the oil-air mixture / (kg/m^3).
+    drag_coefficient : float
+        C_D / -.
+    diameter : float
+        Roller diameter D / m.
+    length : float
+        Roller length l / m.
+
+    Returns
+    -------
+    fx, fy : float or ndarray
+        Drag force / N.
+    """
     s = np.sqrt(vx * vx + vy * vy)
     k = -0.5 * mixture_density * drag_coefficient * diameter * length * s
     return k * vx, k * vy
@@ -614,7 +911,50 @@ def conformal_pocket_force(gap, gap_rate, u_sum, u_slide, threshold, stiffness, 
     ``conformal_couette_shear``) in place of the cylinder-on-plane film, evaluated at
     max(gap, threshold).  curvature, slope, span_plus, span_minus describe the film
     (``pocket_geometry.arc_wall_film``).
-    Returns (normal force >= 0, tangential force signed like u_slide, asperity part F_c)."""
+    Returns (normal force >= 0, tangential force signed like u_slide, asperity part F_c).
+
+    Parameters
+    ----------
+    gap : float or ndarray
+        Film gap h / m.
+    gap_rate : float or ndarray
+        dh/dt / (m/s).
+    u_sum : float or ndarray
+        Sum of the surface speeds u1 + u2 along the wall / (m/s) (entrainment).
+    u_slide : float or ndarray
+        Sliding speed / (m/s).
+    threshold : float
+        Film threshold Delta_cl / m below which asperities carry load.
+    stiffness : float
+        K / (N/m^(10/9)).
+    damping : float
+        C / (N s/m^(19/9)).
+    viscosity : float
+        Dynamic viscosity eta / (Pa s).
+    curvature : float or ndarray
+        1/R_eq / (1/m): the gap's second derivative along the wall.
+    slope : float or ndarray
+        Gap slope g / - where the film ends at the wall's edge (0 inside the span).
+    span_plus, span_minus : float or ndarray
+        The wall's extent / m along +t and -t from the minimum film.
+    length : float
+        Roller length l / m.
+    boundary_friction : float
+        mu_n / -.
+    couette_coefficient : float
+        k / - of the Couette law (pi: fully flooded).
+    v_reg : float
+        Regularisation speed of the friction sign / (m/s).
+
+    Returns
+    -------
+    f_n : float or ndarray
+        Normal force / N, >= 0.
+    f_t : float or ndarray
+        Tangential force / N, signed like ``u_slide``.
+    f_c : float or ndarray
+        Asperity part of the normal force / N.
+    """
     f_c = hertz_lee_wang(threshold - gap, -gap_rate, stiffness, damping)
     h_eff = np.maximum(gap, threshold)
     load, shear = _conformal_film(u_sum, h_eff, curvature, slope, span_plus, span_minus)
