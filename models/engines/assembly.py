@@ -196,6 +196,13 @@ def add_accumulators(mbs: Any, n_nodes: int) -> tuple[int, Any]:
     and the accumulators: zero on the bodies (their mass is in ``ObjectRigidBody2D``), unity on the
     accumulators, so that their accelerations are powers / W and their velocities energies / J.
 
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system to add the node to.
+    n_nodes : int
+        Number of planar bodies (inner ring, rollers, cage).
+
     Returns
     -------
     tuple
@@ -216,6 +223,13 @@ def rk44_settings(t_end: float, step: float = defaults.STEP) -> Any:
     """Exudyn settings of a fixed-step RK44 solve from 0 to ``t_end`` / s at ``step`` / s, as the
     bearing alone is run: no solution file, the sparse solver for its block-diagonal mass matrix, no
     accelerations at the step ends (the force function records what it needs).
+
+    Parameters
+    ----------
+    t_end : float
+        End time / s (rounded to a whole number of steps).
+    step : float
+        Fixed step / s.
 
     Returns
     -------

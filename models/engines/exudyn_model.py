@@ -46,6 +46,11 @@ def kernels_cached() -> bool:
 
     Reads numba's cache index (a private interface of numba's ``FunctionCache``); where that
     interface is missing, answers True, so that nothing extra is started.
+
+    Returns
+    -------
+    bool
+        Whether numba's cache holds every kernel (True also where the cache index cannot be read).
     """
     try:
         return all(bool(k._cache._cache_file._load_index()) for k in _CASE_KERNELS)
@@ -160,7 +165,31 @@ class ExudynBearing:
 
     # ------------------------------------------------------------------ run
     def evaluate(self, q: np.ndarray, qd: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Forces, per-roller and global records for a state (full q incl. accumulators)."""
+        """Forces, per-roller and global records for a state (full q incl. accumulators).
+
+        Parameters
+        ----------
+        q, qd : ndarray
+            Coordinates (m, rad; then the accumulators / J) and their rates, shape (3 (z + 2) + N_ACC,).
+        t : float
+            Time / s.
+
+        Returns
+        -------
+        F : ndarray
+            Generalised forces of the force object, shape of ``q`` (N on x, y; N m on the rotations; powers / W
+            on the accumulators).
+        rec : ndarray
+            Per-roller record, shape (z, N_REC) (columns ``REC_NAMES`` of ``contact_callbacks.kernel_layout``:
+            forces / N, speeds / (m/s), powers / W).
+        grec : ndarray
+            Global record, shape (N_GREC,) (columns ``GREC_NAMES``: torque / (N m), energy / J, forces / N, ...).
+
+        Raises
+        ------
+        ValueError
+            If an array has the wrong shape or dtype for the kernel.
+        """
         F = np.zeros_like(self.F)
         rec = np.zeros_like(self.rec_buf)
         grec = np.zeros_like(self.grec_buf)
@@ -195,7 +224,29 @@ class ExudynBearing:
 
         Exudyn integrates chunks of ``check_every`` simulated seconds; between chunks the
         state is handed on as the next chunk's initial state, and divergence, progress and
-        ``stop`` are checked, so no Python runs per step besides the force callback."""
+        ``stop`` are checked, so no Python runs per step besides the force callback.
+
+        Parameters
+        ----------
+        t_end : float
+            Simulated time / s to integrate to (from time 0 of the run; steps already done count).
+        stop : callable, optional
+            ``stop(model) -> bool``, checked every ``check_every``; True ends the run early.
+        check_every : float
+            Simulated time / s between the checks.
+        progress : bool
+            Progress bar on stderr.
+
+        Returns
+        -------
+        float
+            Wall-clock time of the run / s.
+
+        Raises
+        ------
+        DivergenceError
+            If the state becomes non-finite or an interference exceeds the penetration limit.
+        """
         mbs = self.mbs
         sysdata = mbs.systemData
         s = exu.SimulationSettings()
@@ -254,6 +305,22 @@ class ExudynBearing:
         return wall
 
     def sensor_data(self, name: str) -> np.ndarray:
-        """A sensor's rows [t, values...] over all chunks run so far."""
+        """A sensor's rows [t, values...] over all chunks run so far.
+
+        Parameters
+        ----------
+        name : str
+            Key of ``sensor_numbers``, e.g. ``"cage_angular_velocity"``.
+
+        Returns
+        -------
+        ndarray
+            Rows [t / s, values...] (angular velocities / (rad/s)).
+
+        Raises
+        ------
+        KeyError
+            If no sensor of that name was added.
+        """
         from vpocket_crb.models.engines.sensors import drop_repeated_rows
         return drop_repeated_rows(self.mbs.GetSensorStoredData(self.sensor_numbers[name]))

@@ -37,7 +37,23 @@ def _need(name: str, a: np.ndarray, shape: tuple[int, ...]) -> None:
 
 
 def check_ode_state(y: np.ndarray, par: np.ndarray, flag: np.ndarray | None = None) -> None:
-    """Before ``models.engines.ode_model._rk4_steps`` / ``_rhs``: y = [q (3N), v (3N), E (N_ACC)], N = z + 2."""
+    """Before ``models.engines.ode_model._rk4_steps`` / ``_rhs``: y = [q (3N), v (3N), E (N_ACC)], N = z + 2.
+
+    Parameters
+    ----------
+    y : ndarray
+        ODE state [q (m, rad), v (m/s, rad/s), E / J].
+    par : ndarray
+        The ODE kernel's parameter vector (roller count at ``Q_Z``).
+    flag : ndarray, optional
+        Divergence flag, length 4.
+
+    Raises
+    ------
+    ValueError
+        If the roller count is not an integer in [1, MAX_ROLLERS] or an array is not float64 of the
+        needed shape.
+    """
     z = _rollers(par, Q_Z)
     if z > MAX_ROLLERS:
         raise ValueError(f"the ODE kernel takes at most {MAX_ROLLERS} rollers (its wall workspace), got {z}")
@@ -50,7 +66,23 @@ def check_force_buffers(q: np.ndarray, qd: np.ndarray, par: np.ndarray, F: np.nd
                         rec: np.ndarray | None = None, grec: np.ndarray | None = None,
                         flag: np.ndarray | None = None) -> None:
     """Before ``bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec)``: q, qd, F hold 3 (z + 2)
-    body coordinates and N_ACC accumulators; rec is z x N_REC, grec N_GREC, flag 4."""
+    body coordinates and N_ACC accumulators; rec is z x N_REC, grec N_GREC, flag 4.
+
+    Parameters
+    ----------
+    q, qd : ndarray
+        Coordinates (m, rad; accumulators / J) and their rates.
+    par : ndarray
+        The force kernel's parameter vector (roller count at ``P_Z``), length N_PAR.
+    F, rec, grec, flag : ndarray, optional
+        Force vector, per-roller record, global record and divergence flag.
+
+    Raises
+    ------
+    ValueError
+        If the roller count is not an integer in [1, MAX_ROLLERS], ``par`` has another length than
+        N_PAR, or an array is not float64 of the needed shape.
+    """
     z = _rollers(par, P_Z)
     if z > MAX_ROLLERS:
         raise ValueError(f"the force kernel takes at most {MAX_ROLLERS} rollers (its wall workspace), got {z}")

@@ -193,7 +193,29 @@ PERTURB_KEYS = ("traction", "pocket_stiffness", "raceway_stiffness", "guide_fric
 
 def model_parameters(p: BearingParams, d: Derived, perturb: dict[str, float] | None = None,
                      penetration_limit: float = defaults.PENETRATION_LIMIT) -> np.ndarray:
-    """The numbers of this model as one vector (layout ``Q_*``); ``perturb`` scales laws."""
+    """The numbers of this model as one vector (layout ``Q_*``); ``perturb`` scales laws.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing and its operating point (SI).
+    d : Derived
+        Its derived data.
+    perturb : dict of str to float, optional
+        Factors / - on laws, keys ``PERTURB_KEYS``; 1 when absent.
+    penetration_limit : float
+        Interference / m above which the kernel reports a divergence.
+
+    Returns
+    -------
+    ndarray
+        The parameter vector, SI, shape (N_Q,).
+
+    Raises
+    ------
+    ValueError
+        For an unknown perturbation key.
+    """
     g = p.geometry
     f = {k: 1.0 for k in PERTURB_KEYS}
     for k, v in (perturb or {}).items():
@@ -849,7 +871,29 @@ class OdeBearing:
 
     # ------------------------------------------------------------------ evaluation
     def evaluate(self, y: np.ndarray | None = None, t: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """dy/dt, per-roller and global records for a state y = [q, v, E] (default: current)."""
+        """dy/dt, per-roller and global records for a state y = [q, v, E] (default: current).
+
+        Parameters
+        ----------
+        y : ndarray, optional
+            State [q (m, rad), v (m/s, rad/s), E / J], shape (6 (z + 2) + N_ACC,).
+        t : float
+            Time / s.
+
+        Returns
+        -------
+        dy : ndarray
+            dy/dt, shape of ``y`` (velocities, accelerations, powers / W).
+        rec : ndarray
+            Per-roller record, shape (z, N_REC).
+        grec : ndarray
+            Global record, shape (N_GREC,).
+
+        Raises
+        ------
+        ValueError
+            If ``y`` has the wrong shape or dtype.
+        """
         y = self.y if y is None else np.asarray(y, float)
         check_ode_state(y, self.par)
         dy = np.zeros_like(y)
@@ -871,7 +915,29 @@ class OdeBearing:
             check_every: float = defaults.CHECK_EVERY, progress: bool = False) -> float:
         """Integrate from the current time to t_end (chunks of ``record_every`` compiled RK4
         steps, a record after each), or until ``stop`` returns True at a check.  Returns the
-        wall time.  Raises OdeDivergenceError (recording kept)."""
+        wall time.  Raises OdeDivergenceError (recording kept).
+
+        Parameters
+        ----------
+        t_end : float
+            Simulated time / s to integrate to.
+        stop : callable, optional
+            ``stop(model) -> bool``, checked every ``check_every``; True ends the run early.
+        check_every : float
+            Simulated time / s between the checks.
+        progress : bool
+            Progress bar on stderr.
+
+        Returns
+        -------
+        float
+            Wall-clock time of the run / s.
+
+        Raises
+        ------
+        OdeDivergenceError
+            If the state becomes non-finite or an interference exceeds the penetration limit.
+        """
         t_wall0 = time.perf_counter()
         check_ode_state(self.y, self.par, self.flag)
         if not self.recording.t:

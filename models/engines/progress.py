@@ -23,6 +23,11 @@ def simulation_bar(t_end: float, enabled: bool, t_start: float = 0.0, desc: str 
         Simulated time at which the run starts / s.
     desc : str
         Label in front of the bar.
+
+    Returns
+    -------
+    tqdm
+        The bar, in ms of simulated time.
     """
     return tqdm(total=round(t_end * 1e3, 6), initial=round(t_start * 1e3, 6), unit="ms", unit_scale=False,
                 desc=desc, disable=not enabled, file=sys.stderr, mininterval=0.5, dynamic_ncols=True,

@@ -54,7 +54,13 @@ class Recording:
         self.grec.append(np.array(grec, dtype=float))
 
     def truncate_after(self, t_fail: float) -> None:
-        """Drop the samples after ``t_fail`` / s and from the first one whose state is not finite."""
+        """Drop the samples after ``t_fail`` / s and from the first one whose state is not finite.
+
+        Parameters
+        ----------
+        t_fail : float
+            Time of the failure / s (``inf``: only non-finite samples are dropped).
+        """
         keep = 0
         for i, (t, q, qd) in enumerate(zip(self.t, self.q, self.qd, strict=True)):
             if t > t_fail or not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
@@ -64,6 +70,14 @@ class Recording:
             del getattr(self, name)[keep:]
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """The recording as arrays.
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``t`` / s (n,), ``q`` (m, rad) and ``qd`` (m/s, rad/s) (n, 3 (z + 2)), ``acc`` / J (n, N_ACC),
+            ``rec`` float32 (n, z, N_REC) and ``grec`` (n, N_GREC).
+        """
         return {
             "t": np.asarray(self.t),
             "q": np.asarray(self.q),
@@ -86,6 +100,11 @@ def failure_message(flag: np.ndarray, n_rollers: int, penetration_limit: float) 
         Number of rollers Z (body indices 0..Z-1 are rollers, Z the cage).
     penetration_limit : float
         The interference limit / m the kernels compared with.
+
+    Returns
+    -------
+    str or None
+        The failure (time, body and contact), or None.
     """
     code = flag[FLAG_CODE]
     if code == 0.0:
@@ -100,5 +119,16 @@ def failure_message(flag: np.ndarray, n_rollers: int, penetration_limit: float) 
 
 
 def failure_time(flag: np.ndarray) -> float:
-    """The time / s of the failure a flag reports, or infinity when it is clear."""
+    """The time / s of the failure a flag reports, or infinity when it is clear.
+
+    Parameters
+    ----------
+    flag : ndarray
+        A kernel's divergence flag ``[code, body, contact, time]``.
+
+    Returns
+    -------
+    float
+        Time / s, or ``inf``.
+    """
     return float(flag[FLAG_TIME]) if flag[FLAG_CODE] != 0.0 else math.inf
