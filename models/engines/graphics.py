@@ -46,7 +46,26 @@ def pocket_inside(shape: str, s_t: float, s_r: float, radius: float, clearance: 
                   beta: float) -> bool:
     """True if the point at pocket-frame offset (s_t, s_r) from the pocket centre lies inside the
     pocket's cut-out: within r + sigma of every V wall (normals of ``pocket_geometry.v_wall_normals``),
-    or within r + sigma of the centre for the arc pocket."""
+    or within r + sigma of the centre for the arc pocket.
+
+    Parameters
+    ----------
+    shape : {"v", "arc"}
+        Pocket shape.
+    s_t, s_r : float
+        Offset from the pocket centre, circumferential and radial / m.
+    radius : float
+        Roller radius r / m.
+    clearance : float
+        Pocket clearance sigma / m.
+    alpha, beta : float
+        V wall inclinations / rad (not used for the arc pocket).
+
+    Returns
+    -------
+    bool
+        Whether the point lies in the cut-out.
+    """
     reach = radius + clearance
     if shape == "arc":
         return s_t * s_t + s_r * s_r <= reach * reach
@@ -58,7 +77,32 @@ def pocket_inside(shape: str, s_t: float, s_r: float, radius: float, clearance: 
 def pocket_half_angle(shape: str, rho: float, pitch_radius: float, radius: float, clearance: float,
                       alpha: float, beta: float, side: float, limit: float) -> float:
     """Angle from the pocket centre to the pocket's edge at the radius ``rho`` on one side
-    (+1 leading, -1 trailing), by bisection; ``limit`` bounds it (half the pocket pitch)."""
+    (+1 leading, -1 trailing), by bisection; ``limit`` bounds it (half the pocket pitch).
+
+    Parameters
+    ----------
+    shape : {"v", "arc"}
+        Pocket shape.
+    rho : float
+        Radius / m in the cage frame.
+    pitch_radius : float
+        Pitch-circle radius / m.
+    radius : float
+        Roller radius r / m.
+    clearance : float
+        Pocket clearance sigma / m.
+    alpha, beta : float
+        V wall inclinations / rad (not used for the arc pocket).
+    side : float
+        +1 leading, -1 trailing.
+    limit : float
+        Largest angle / rad.
+
+    Returns
+    -------
+    float
+        Angle / rad (0 when the pocket centre's direction at ``rho`` lies outside the pocket).
+    """
     def inside(phi: float) -> bool:
         s_t = rho * math.sin(side * phi)
         s_r = rho * math.cos(phi) - pitch_radius
@@ -75,7 +119,20 @@ def pocket_half_angle(shape: str, rho: float, pitch_radius: float, radius: float
 
 def cage_graphics(params: Any, derived: Any) -> list[dict]:
     """The cage's bars between its pockets as flat faces (top and bottom) in the cage's frame:
-    pocket j is centred at the angle 2 pi j / Z on the pitch circle, as in the contact kernel."""
+    pocket j is centred at the angle 2 pi j / Z on the pitch circle, as in the contact kernel.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing (SI).
+    derived : Derived
+        Its derived data (pitch diameter / m, roller radius / m, raceway diameters / m).
+
+    Returns
+    -------
+    list of dict
+        Exudyn graphics data (quads), coordinates / m in the cage frame.
+    """
     g, pk = params.geometry, params.pocket
     z = g.n_rollers
     ri, ro = 0.5 * g.cage_inner_diameter, 0.5 * g.cage_outer_diameter
@@ -99,7 +156,20 @@ def cage_graphics(params: Any, derived: Any) -> list[dict]:
 
 
 def bearing_graphics(params: Any, derived: Any) -> dict[str, list[dict]]:
-    """Graphics data per body, in body coordinates: ``inner_ring``, ``roller``, ``cage``, ``outer_ring``."""
+    """Graphics data per body, in body coordinates: ``inner_ring``, ``roller``, ``cage``, ``outer_ring``.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing (SI).
+    derived : Derived
+        Its derived data (pitch diameter / m, roller radius / m, raceway diameters / m).
+
+    Returns
+    -------
+    dict of str to list of dict
+        Exudyn graphics data per body, coordinates / m.
+    """
     g = params.geometry
     r_in_race = 0.5 * derived.inner_raceway_diameter_m
     r_out_race = 0.5 * derived.outer_raceway_diameter_m
@@ -119,7 +189,18 @@ def bearing_graphics(params: Any, derived: Any) -> dict[str, list[dict]]:
 
 def add_bearing_graphics(model: Any) -> int:
     """Give the bodies of an ``ExudynBearing`` their graphics data and add the outer ring as an
-    ``ObjectGround``; assembles the system again.  Returns the ground object's number."""
+    ``ObjectGround``; assembles the system again.  Returns the ground object's number.
+
+    Parameters
+    ----------
+    model : ExudynBearing
+        A built model.
+
+    Returns
+    -------
+    int
+        Object number of the ground.
+    """
     mbs = model.mbs
     shapes = bearing_graphics(model.params, model.derived)
     body_of_node = {}
@@ -137,7 +218,17 @@ def add_bearing_graphics(model: Any) -> int:
 
 def set_view(SC: Any, size: tuple[int, int] = (800, 800), zoom: float = 0.09) -> None:
     """Renderer settings for a view of the whole bearing along -z: window size, zoom, no
-    coordinate system, nodes or markers drawn."""
+    coordinate system, nodes or markers drawn.
+
+    Parameters
+    ----------
+    SC : exudyn.SystemContainer
+        The system container whose visualization settings are set.
+    size : tuple of int
+        Window size / pixels.
+    zoom : float
+        Initial zoom of the renderer (Exudyn's ``initialZoom``).
+    """
     vs = SC.visualizationSettings
     vs.window.renderWindowSize = list(size)
     vs.general.autoFitScene = False
@@ -159,7 +250,17 @@ def set_view(SC: Any, size: tuple[int, int] = (800, 800), zoom: float = 0.09) ->
 
 def show_state(mbs: Any, q: np.ndarray, t: float) -> None:
     """Put the full coordinate vector ``q`` (bodies, then accumulators) into the visualization
-    state at time ``t`` and ask the renderer to redraw (as ``mbs.SolutionViewer`` does)."""
+    state at time ``t`` and ask the renderer to redraw (as ``mbs.SolutionViewer`` does).
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system.
+    q : ndarray
+        Coordinates (m, rad; then the accumulators / J).
+    t : float
+        Time / s.
+    """
     vis = exu.ConfigurationType.Visualization
     mbs.systemData.SetODE2Coordinates(list(map(float, q)), configuration=vis)
     mbs.systemData.SetTime(float(t), configurationType=vis)
