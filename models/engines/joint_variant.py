@@ -89,7 +89,20 @@ def body_inertias(p: BearingParams, d: Derived) -> list[tuple[float, tuple[float
     the ring width) m (3 (ro^2 + ri^2) + w^2) / 12; cage (axisymmetric for Z >= 3, so
     ∫x^2 dm = Jzz / 2) Jzz / 2 + ∫z^2 dm of the ring of the cage width less the pockets of
     the roller length.  With the tilts locked by the joints they only enter the reaction
-    torques, not the motion; they must be positive for a regular mass matrix."""
+    torques, not the motion; they must be positive for a regular mass matrix.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing (SI).
+    d : Derived
+        Its derived data (masses / kg, planar inertias / (kg m^2)).
+
+    Returns
+    -------
+    list of (float, (float, float, float))
+        Per body (inner ring, z rollers, cage): mass / kg and (Jxx, Jyy, Jzz) / (kg m^2).
+    """
     g = p.geometry
     r = d.roller_radius_m
     m_r = d.roller_mass_kg
@@ -116,7 +129,23 @@ def planar_jacobian(t: float, q: np.ndarray, qd: np.ndarray, par: np.ndarray, n_
 
     Forward differences with Exudyn's default step (1e-7 relative, at least 1e-9 absolute);
     the accumulator coordinates (j >= n_body) do not enter the forces.  Writes J in place
-    (rows: all kernel outputs, including the accumulator powers)."""
+    (rows: all kernel outputs, including the accumulator powers).
+
+    Parameters
+    ----------
+    t : float
+        Time / s.
+    q, qd : ndarray
+        Coordinates (m, rad; accumulators / J) and their rates in the kernel's planar layout.
+    par : ndarray
+        The force kernel's parameter vector.
+    n_body : int
+        Number of body coordinates, 3 (z + 2).
+    f_q, f_v : float
+        Exudyn's factors on the position and velocity derivatives.
+    J : ndarray
+        Output, shape (len(q), n_body); overwritten.
+    """
     n = J.shape[0]
     z = int(par[_P_Z])
     F0 = np.zeros(n)
@@ -327,7 +356,20 @@ class JointVariantBearing:
     # ------------------------------------------------------------------ state access
     def planar_state(self, configuration: exu.ConfigurationType = exu.ConfigurationType.Current
                      ) -> tuple[np.ndarray, np.ndarray]:
-        """(q, qd) in the planar kernel layout: [x, y, phi] per body, then the accumulators."""
+        """(q, qd) in the planar kernel layout: [x, y, phi] per body, then the accumulators.
+
+        Parameters
+        ----------
+        configuration : exudyn.ConfigurationType
+            Which of Exudyn's configurations to read (default the current one).
+
+        Returns
+        -------
+        q : ndarray
+            Coordinates (m, rad), then the accumulators / J.
+        qd : ndarray
+            Velocities (m/s, rad/s), then the powers / W.
+        """
         sd = self.mbs.systemData
         q = np.asarray(sd.GetODE2Coordinates(configuration=configuration))
         qd = np.asarray(sd.GetODE2Coordinates_t(configuration=configuration))
@@ -336,7 +378,18 @@ class JointVariantBearing:
 
     def out_of_plane_state(self, configuration: exu.ConfigurationType = exu.ConfigurationType.Current
                            ) -> np.ndarray:
-        """Largest |z|, |rx|, |ry|, |vz|, |wx|, |wy| over all bodies (zeros for planar nodes)."""
+        """Largest |z|, |rx|, |ry|, |vz|, |wx|, |wy| over all bodies (zeros for planar nodes).
+
+        Parameters
+        ----------
+        configuration : exudyn.ConfigurationType
+            Which of Exudyn's configurations to read (default the current one).
+
+        Returns
+        -------
+        ndarray
+            Shape (6,): |z| / m, |rx|, |ry| / rad, |vz| / (m/s), |wx|, |wy| / (rad/s).
+        """
         if not len(self.global_out):
             return np.zeros(6)
         sd = self.mbs.systemData
@@ -353,7 +406,14 @@ class JointVariantBearing:
         the multipliers of the two tilt constraints, which are the applied tilting moment in
         the body-fixed axes (measured: (-M_y', M_x')), so |(Mx, My)| is the reaction moment.
         coordinate: the three CoordinateConstraint forces on z, rx, ry (zero under RK44,
-        which eliminates the constraints instead of solving for them)."""
+        which eliminates the constraints instead of solving for them).
+
+        Returns
+        -------
+        ndarray
+            Shape (z + 2, 6) for generic joints (forces / N, moments / (N m)), (z + 2, 3) for coordinate
+            constraints (N on z, N m on rx, ry), (z + 2, 0) for planar bodies.
+        """
         ovt = exu.OutputVariableType
         if self.bodies != "rigid3d":
             return np.zeros((self.n_nodes, 0))
@@ -375,7 +435,18 @@ class JointVariantBearing:
 
     # ------------------------------------------------------------------ run
     def simulation_settings(self, t_end: float) -> exu.SimulationSettings:
-        """The solver settings used by :meth:`run` (fixed step, no solution file)."""
+        """The solver settings used by :meth:`run` (fixed step, no solution file).
+
+        Parameters
+        ----------
+        t_end : float
+            End time / s (rounded to a whole number of steps).
+
+        Returns
+        -------
+        exudyn.SimulationSettings
+            The settings.
+        """
         s = exu.SimulationSettings()
         n_steps = int(round(t_end / self.step))
         ti = s.timeIntegration
@@ -397,7 +468,23 @@ class JointVariantBearing:
         """Integrate at the fixed step until t_end; returns the wall time in seconds.
 
         Raises DivergenceError (recording kept) on a non-finite state, an interference beyond
-        the penetration limit or a solver failure (e.g. Newton not converging)."""
+        the penetration limit or a solver failure (e.g. Newton not converging).
+
+        Parameters
+        ----------
+        t_end : float
+            End time / s.
+
+        Returns
+        -------
+        float
+            Wall-clock time / s.
+
+        Raises
+        ------
+        DivergenceError
+            On a non-finite state, an interference beyond the penetration limit or a solver failure.
+        """
         mbs = self.mbs
         s = self.simulation_settings(t_end)
         cfg = exu.ConfigurationType.Current
