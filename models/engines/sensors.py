@@ -160,13 +160,30 @@ class BearingSensors:
     evaluations: int = 0
 
     def data(self, name: str | None = None) -> Any:
-        """Rows [t, values...] of one sensor, or of all (a dict), over every chunk run so far."""
+        """Rows [t, values...] of one sensor, or of all (a dict), over every chunk run so far.
+
+        Parameters
+        ----------
+        name : str, optional
+            A sensor name of ``numbers``; None: every sensor.
+
+        Returns
+        -------
+        ndarray or dict of str to ndarray
+            Rows [t / s, values...] in SI units (forces / N, speeds / (m/s) or (rad/s)).
+        """
         if name is not None:
             return self.model.sensor_data(name)
         return {n: self.model.sensor_data(n) for n in self.numbers}
 
     def files(self) -> dict[str, Path]:
-        """Sensor name -> file path (empty when no directory was given)."""
+        """Sensor name -> file path (empty when no directory was given).
+
+        Returns
+        -------
+        dict of str to Path
+            One file per sensor.
+        """
         if self.directory is None:
             return {}
         return {n: self.directory / f"{n}{FILE_SUFFIX}" for n in self.numbers}
@@ -258,7 +275,18 @@ def add_bearing_sensors(model: Any, directory: str | Path | None = None, store_i
 # ---------------------------------------------------------------------------------------- reading
 def drop_repeated_rows(data: np.ndarray) -> np.ndarray:
     """Rows [t, ...] without the repeats of a chunked run: each chunk writes its start state again
-    (same time, same values as the previous chunk's last row); the first row of each time is kept."""
+    (same time, same values as the previous chunk's last row); the first row of each time is kept.
+
+    Parameters
+    ----------
+    data : ndarray
+        Sensor rows [t / s, values...], shape (n, m).
+
+    Returns
+    -------
+    ndarray
+        The rows kept (``data`` itself when it is not 2-D or has fewer than 2 rows).
+    """
     data = np.asarray(data, float)
     if data.ndim != 2 or len(data) < 2:
         return data
