@@ -55,7 +55,19 @@ def _finite_positive(name: str, value: Any) -> float:
 
 def check_run_range(params: BearingParams) -> None:
     """Raise ParameterError when the bearing is not admissible (:func:`models.params.admissibility.check_admissible`)
-    or lies outside the range a run has been shown to work in."""
+    or lies outside the range a run has been shown to work in.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing and its operating point (SI).
+
+    Raises
+    ------
+    ParameterError
+        If a parameter is not admissible, there are too few rollers, or the speed / (r/min) or load / N
+        is outside the range shown to run; the message names the parameter.
+    """
     from vpocket_crb.models.params.admissibility import check_admissible
 
     op, z = params.operating, params.geometry.n_rollers
@@ -82,7 +94,20 @@ def check_run_range(params: BearingParams) -> None:
 def check_run_options(opts: Mapping[str, Any], names: Mapping[str, str] | None = None) -> None:
     """Check the keyword arguments of ``models.run.case.run_case`` (``step``, ``t_end``, ``t_max``,
     ``record_period``, ``speed_fraction``, ``tol``, ``start``, ``min_start``, ``allow_coarse_step``).  ``names``
-    maps a key to the name the user typed (e.g. ``{"t_end": "--t-end"}``) for the messages."""
+    maps a key to the name the user typed (e.g. ``{"t_end": "--t-end"}``) for the messages.
+
+    Parameters
+    ----------
+    opts : mapping
+        Run options: step, t_end, t_max, record_period / s, speed_fraction / -, tol / -, start, min_start / s.
+    names : mapping of str to str, optional
+        Key -> name used in the messages.
+
+    Raises
+    ------
+    ParameterError
+        If an option is not a finite number in its range (the message names it as typed).
+    """
     def nm(key: str) -> str:
         return (names or {}).get(key, key)
 
@@ -141,7 +166,18 @@ def result_failure(summary: Mapping[str, Any]) -> str | None:
 
     Self-checks: the stable-stage means exist (finite total powers, cage speed, drive power),
     and the energy audit closes: |drive work - dissipation - change of stored energy| over the
-    window <= MAX_ENERGY_RESIDUAL of the drive work."""
+    window <= MAX_ENERGY_RESIDUAL of the drive work.
+
+    Parameters
+    ----------
+    summary : mapping
+        ``run_case``'s summary (powers / W, cage speed / (rad/s), ``energy_residual`` / -).
+
+    Returns
+    -------
+    str or None
+        The failed self-check, or None.
+    """
 
     def finite(x: Any) -> bool:
         return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
@@ -228,6 +264,16 @@ def with_status(summary: Mapping[str, Any]) -> dict[str, Any]:
 
     ``status`` is :data:`STATUS_FAILED` when ``failed`` or ``diverged`` is set, :data:`STATUS_WARNING`
     when :func:`result_warnings` finds something, else :data:`STATUS_GOOD`.
+
+    Parameters
+    ----------
+    summary : mapping
+        A run's summary.
+
+    Returns
+    -------
+    dict of str to Any
+        A new dictionary, ``status`` and ``warnings`` first.
 
     Examples
     --------

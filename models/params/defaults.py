@@ -98,6 +98,16 @@ OUT_ROOT = Path("out")
 def pocket_label(params: Any) -> str:
     """The pocket in a folder name: ``v<alpha>-<beta>`` (wall angles / deg) for the V pocket, ``arc``.
 
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing.
+
+    Returns
+    -------
+    str
+        The label.
+
     Examples
     --------
     >>> from vpocket_crb.models.params.parameters import BearingParams
@@ -116,6 +126,20 @@ def case_folder(params: Any, engine: str = ENGINE, thermal: bool = False) -> Pat
     engine and ``_thermal`` for a run coupled to the thermal network.  Inputs the name does not carry
     (step, tolerances, other parameters) are compared with those stored in the folder's summary.json
     before it is replaced (``vpocket_crb.commands.case``).
+
+    Parameters
+    ----------
+    params : BearingParams
+        The bearing and its operating point.
+    engine : str
+        The engine, ``"exudyn"`` or ``"ode"``.
+    thermal : bool
+        A run coupled to the thermal network.
+
+    Returns
+    -------
+    Path
+        The folder, relative to the working directory.
 
     Examples
     --------
@@ -209,6 +233,16 @@ def load_run_table(path: str | Path) -> dict[str, Any]:
 def resolve_run_options(*layers: Mapping[str, Any] | None) -> dict[str, Any]:
     """:data:`RUN_DEFAULTS` updated by each layer in turn (later layers win; ``None`` values in a
     layer mean "not given" and are skipped).
+
+    Parameters
+    ----------
+    *layers : mapping or None
+        Run options (step / s, t_max / s, ...), lowest priority first; None layers are skipped.
+
+    Returns
+    -------
+    dict of str to Any
+        The resolved options.
 
     Examples
     --------
