@@ -62,6 +62,18 @@ INDEPENDENT_MEDIAN_ABS_Z = 0.6745
 def z_score(a: float, se_a: float, b: float, se_b: float) -> float:
     """(a - b) / sqrt(se_a^2 + se_b^2); NaN when either value or error is missing, or both errors are 0.
 
+    Parameters
+    ----------
+    a, b : float
+        The two means (same unit).
+    se_a, se_b : float
+        Their standard errors (that unit).
+
+    Returns
+    -------
+    float
+        z / -.
+
     Examples
     --------
     >>> z_score(103.0, 3.0, 99.0, 0.0)
@@ -78,6 +90,22 @@ def z_score(a: float, se_a: float, b: float, se_b: float) -> float:
 
 def agrees(z: float, diff_rel: float, z_limit: float = Z_LIMIT, rel_floor: float = REL_FLOOR) -> bool:
     """Whether two means agree: |z| <= ``z_limit`` or |relative difference| <= ``rel_floor``.
+
+    Parameters
+    ----------
+    z : float
+        z-score of the difference / -.
+    diff_rel : float
+        Relative difference / -.
+    z_limit : float
+        Largest |z| / - that agrees.
+    rel_floor : float
+        Largest |relative difference| / - that agrees whatever z.
+
+    Returns
+    -------
+    bool
+        Whether the means agree.
 
     Examples
     --------
@@ -141,6 +169,23 @@ def agreement_summary(rows: Sequence[Mapping[str, Any]], quantities: Sequence[tu
     """Per quantity: cases compared, largest and median |z|, fraction within 2 and within ``z_limit``,
     largest and median |relative difference| and the fraction that :func:`agrees`; over every row
     given (``converged_only``: over the cases both engines call converged).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Comparison rows (``compare_rows``).
+    quantities : sequence of (str, str, str)
+        Short name, mean and standard-error columns of each quantity.
+    z_limit : float
+        The |z| limit / -.
+    converged_only : bool
+        Only the cases both engines call converged.
+
+    Returns
+    -------
+    dict of str to dict
+        Per quantity: ``cases``, ``max_abs_z``, ``median_abs_z``, ``within_2``, ``within_limit``,
+        ``max_abs_diff_rel``, ``median_abs_diff_rel`` and ``agree`` (all / -; NaN without cases).
 
     Examples
     --------

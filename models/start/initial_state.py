@@ -39,7 +39,31 @@ def quasi_static_state(p: BearingParams, d: Derived, speed_fraction: float = 1.0
 
     The rollers sit at the pocket centres' angles, the ring is displaced (downwards) so that
     the inner contact forces carry the radial load and its weight; roller orbit and spin and
-    cage speed are ``speed_fraction`` times the epicyclic values (centrifugal force too)."""
+    cage speed are ``speed_fraction`` times the epicyclic values (centrifugal force too).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The bearing and its operating point (SI).
+    d : Derived
+        Its derived data.
+    speed_fraction : float
+        Roller and cage speeds as a fraction / - of the epicyclic ones.
+
+    Returns
+    -------
+    q0 : ndarray
+        Coordinates [x / m, y / m, phi / rad] per node (inner ring, z rollers, cage), shape (3 (z + 2),).
+    v0 : ndarray
+        Velocities [vx, vy / (m/s), omega / (rad/s)] per node, same shape.
+    info : dict of str to float
+        ``inner_ring_drop_m``: the inner ring's downward displacement / m.
+
+    Raises
+    ------
+    ValueError
+        If a roller's or the ring's force balance has no root in its bracket (brent_root).
+    """
     z = p.geometry.n_rollers
     w_c = speed_fraction * d.epicyclic_cage_speed_rad_s
     w_r = speed_fraction * d.epicyclic_roller_speed_rad_s
