@@ -82,6 +82,23 @@ class RangeAnalysis:
     best_value: float
 
     def factor(self, name: str) -> FactorRange:
+        """The range analysis of one factor.
+
+        Parameters
+        ----------
+        name : str
+            The factor's name.
+
+        Returns
+        -------
+        FactorRange
+            Its levels, level means, counts, range R and optimal level.
+
+        Raises
+        ------
+        KeyError
+            If there is no factor of that name.
+        """
         for f in self.factors:
             if f.name == name:
                 return f
@@ -94,7 +111,33 @@ def level_means(values: Sequence[float], response: Sequence[float], levels: Sequ
 
     ``values`` is the factor's level in each run.  ``levels`` fixes the level order (default: sorted
     distinct values).  NaN responses raise ValueError unless ``skip_nan``; a level left without any
-    finite response then has k = NaN."""
+    finite response then has k = NaN.
+
+    Parameters
+    ----------
+    values : sequence of float
+        The factor's level in each run (e.g. a wall angle / deg).
+    response : sequence of float
+        The response of each run (e.g. power loss / W).
+    levels : sequence of float, optional
+        Level order.
+    skip_nan : bool
+        Average the finite responses only.
+
+    Returns
+    -------
+    levels : list of float
+        The levels.
+    k : list of float
+        Mean response per level (unit of ``response``).
+    counts : list of int
+        Finite responses per level.
+
+    Raises
+    ------
+    ValueError
+        If the lengths differ, a value is not among ``levels``, or a response is not finite without ``skip_nan``.
+    """
     x = list(values)
     y = np.asarray(response, dtype=float)
     if len(x) != len(y):
@@ -124,7 +167,33 @@ def range_analysis(design: Sequence[Sequence[float]], response: Sequence[float],
     ``response``: one value per run (the power loss, W).  ``names`` labels the columns; ``levels``
     optionally fixes each factor's level order.  For each factor: k_i = mean response at level i,
     R = max k - min k, optimal level = argmin k (argmax if not ``minimize``).  Factors are ordered by
-    decreasing R; ties keep the column order, and the first of equal k_i is taken as optimal."""
+    decreasing R; ties keep the column order, and the first of equal k_i is taken as optimal.
+
+    Parameters
+    ----------
+    design : sequence of sequence of float
+        Factor levels per run (e.g. wall angles / deg).
+    response : sequence of float
+        Response per run (e.g. power loss / W).
+    names : sequence of str
+        Factor names.
+    levels : sequence of sequence of float, optional
+        Level order per factor.
+    minimize : bool
+        The best level has the smallest mean response.
+    skip_nan : bool
+        Average the finite responses only.
+
+    Returns
+    -------
+    RangeAnalysis
+        Per factor k_i and R (unit of ``response``), the order, the optimum and the best run.
+
+    Raises
+    ------
+    ValueError
+        If the design rows, levels or responses do not match, or a factor has no finite response.
+    """
     rows = [list(r) for r in design]
     n_fac = len(names)
     if any(len(r) != n_fac for r in rows):
