@@ -74,7 +74,28 @@ def _pocket(pocket: st.PocketSpec) -> dict[str, Any]:
 
 def case_spec(study: str, speed: float, load: float, pocket: st.PocketSpec, sample: Mapping[str, float],
               run_options: Mapping[str, Any]) -> st.CaseSpec:
-    """One sampled case; the id is readable (point, pocket) plus a hash of all overrides and run options."""
+    """One sampled case; the id is readable (point, pocket) plus a hash of all overrides and run options.
+
+    Parameters
+    ----------
+    study : str
+        Study name.
+    speed : float
+        Inner-ring speed / (r/min).
+    load : float
+        Radial load / N.
+    pocket : (str, float or None, float or None)
+        ``("v", alpha_deg, beta_deg)`` or ``("arc", None, None)``, angles / deg.
+    sample : mapping of str to float
+        Parameter overrides ``group__field`` of the sample (SI).
+    run_options : mapping
+        Keyword arguments of ``run_case``.
+
+    Returns
+    -------
+    CaseSpec
+        The case (not checked here: the study runner records a bad case as an error row).
+    """
     ov = {"operating__inner_speed_rpm": float(speed), "operating__radial_load": float(load),
           **_pocket(pocket), **{k: float(v) for k, v in sample.items()}}
     digest = hashlib.sha1(json.dumps({"o": ov, "r": dict(run_options)}, sort_keys=True,
@@ -125,7 +146,22 @@ def _header(path: Path) -> list[str] | None:
 
 
 def csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[str]) -> list[Path]:
-    """The CSVs that ``analyses`` write into ``data_dir``."""
+    """The CSVs that ``analyses`` write into ``data_dir``.
+
+    Parameters
+    ----------
+    data_dir : Path
+        The analysis output folder.
+    analyses : sequence of str
+        Names among ``ANALYSES``.
+    points : sequence of str
+        Operating-point names of ``OPERATING_POINTS``.
+
+    Returns
+    -------
+    list of Path
+        The CSV paths, without repeats; ``uncertainty_cost.csv`` first.
+    """
     names = ["uncertainty_cost.csv"]
     for a in analyses:
         if a in ("morris", "bands"):
@@ -143,7 +179,23 @@ def csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[str]) 
 
 def check_csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[str]) -> None:
     """Before any case runs: every CSV the analyses will write is new, listed in an output manifest, or an
-    analysis CSV of this program (its header is the one this program writes); else OutputPathError."""
+    analysis CSV of this program (its header is the one this program writes); else OutputPathError.
+
+    Parameters
+    ----------
+    data_dir : Path
+        The analysis output folder.
+    analyses : sequence of str
+        Names among ``ANALYSES``.
+    points : sequence of str
+        Operating-point names.
+
+    Raises
+    ------
+    OutputPathError
+        If ``data_dir`` is a file, a target exists and is neither listed in a manifest nor an analysis
+        CSV of this program, or the folder cannot be written.
+    """
     from vpocket_crb.models.output.safe_io import OutputPathError, check_output_file, manifest_listing
 
     if data_dir.exists() and not data_dir.is_dir():
@@ -160,7 +212,18 @@ def check_csv_targets(data_dir: Path, analyses: Sequence[str], points: Sequence[
 
 
 def check_plot_data(data_dir: Path) -> None:
-    """ParameterError unless ``data_dir`` is a folder holding at least one analysis CSV to plot."""
+    """ParameterError unless ``data_dir`` is a folder holding at least one analysis CSV to plot.
+
+    Parameters
+    ----------
+    data_dir : Path
+        The analysis output folder.
+
+    Raises
+    ------
+    ParameterError
+        If it is not a folder or holds no analysis CSV.
+    """
     if not data_dir.is_dir():
         raise ParameterError(f"--data-dir {data_dir}: no such folder (run an analysis first)")
     found = [p for p in data_dir.glob("*.csv") if any(p.name.startswith(k) for k in CSV_FIELDS)
@@ -245,7 +308,25 @@ class UncertaintyStudy:
 
     # -- plans: (specs, analyse(rows_by_id) -> written paths) ------------------------------------------
     def plan(self, analysis: str) -> tuple[list[st.CaseSpec], Callable[[Mapping[str, Mapping[str, Any]]], list[Path]]]:
-        """The cases of ``analysis`` and the function that analyses their rows and writes its CSVs."""
+        """The cases of ``analysis`` and the function that analyses their rows and writes its CSVs.
+
+        Parameters
+        ----------
+        analysis : str
+            One of ``ANALYSES``.
+
+        Returns
+        -------
+        specs : list of CaseSpec
+            The cases.
+        analyse : callable
+            ``analyse(rows_by_case_id) -> list of Path``: analyses the rows and writes the CSVs.
+
+        Raises
+        ------
+        AttributeError
+            For an unknown analysis.
+        """
         return getattr(self, f"_plan_{analysis}")()
 
     def _plan_morris(self):
@@ -381,7 +462,22 @@ class UncertaintyStudy:
 
     def run(self, analyses: Sequence[str], **runner: Any) -> tuple[list[Path], list[dict[str, Any]]]:
         """Run the cases of ``analyses`` in one study-runner call (``runner``: its keyword arguments),
-        then analyse; returns the written CSVs and the runner's rows."""
+        then analyse; returns the written CSVs and the runner's rows.
+
+        Parameters
+        ----------
+        analyses : sequence of str
+            Names among ``ANALYSES``.
+        **runner : Any
+            Keyword arguments of ``run_study`` (executor, max_workers, scheduler, progress, ...).
+
+        Returns
+        -------
+        paths : list of Path
+            The CSVs written.
+        rows : list of dict of str to Any
+            The study runner's rows.
+        """
         plans = [self.plan(a) for a in analyses]
         specs = [s for sp, _ in plans for s in sp]
         rows = st.run_study(specs, self.out_dir, **runner)
