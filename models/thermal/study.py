@@ -42,12 +42,30 @@ class Case:
 
     @property
     def key(self) -> tuple[str, str, str, str]:
+        """The case's key in the study CSV: (pocket, speed / (r/min), load / N, oil flow / (L/min)) as text.
+        """
         return (self.pocket, f"{self.speed_rpm:g}", f"{self.load_N:g}", f"{self.oil_flow_l_min:g}")
 
 
 def cases(sweeps: Iterable[str]) -> list[Case]:
     """The cases of the sweeps, each once (the default point belongs to all three): speed and load
-    for both pockets at the default oil flow, oil flow for the V pocket at the default point."""
+    for both pockets at the default oil flow, oil flow for the V pocket at the default point.
+
+    Parameters
+    ----------
+    sweeps : iterable of str
+        ``"speed"``, ``"load"`` and/or ``"oil"``.
+
+    Returns
+    -------
+    list of Case
+        The cases in sweep order.
+
+    Raises
+    ------
+    ValueError
+        For an unknown sweep.
+    """
     out: list[Case] = []
     for sweep in sweeps:
         if sweep == "speed":
@@ -63,7 +81,20 @@ def cases(sweeps: Iterable[str]) -> list[Case]:
 
 
 def sweep_rows(rows: list[dict[str, str]], sweep: str) -> list[dict[str, str]]:
-    """The rows that belong to a sweep (the others held at the default point)."""
+    """The rows that belong to a sweep (the others held at the default point).
+
+    Parameters
+    ----------
+    rows : list of dict of str to str
+        Rows of the study CSV.
+    sweep : str
+        ``"speed"``, ``"load"`` or ``"oil"`` (any other name is taken as ``"oil"``).
+
+    Returns
+    -------
+    list of dict of str to str
+        The rows of that sweep.
+    """
     def at(r: dict[str, str], col: str, value: float) -> bool:
         return float(r[col]) == value
     if sweep == "speed":
@@ -75,6 +106,22 @@ def sweep_rows(rows: list[dict[str, str]], sweep: str) -> list[dict[str, str]]:
 
 
 def run_one(case: Case, base: BearingParams, run: dict[str, Any]) -> dict[str, Any]:
+    """Run one coupled case and return its CSV row.
+
+    Parameters
+    ----------
+    case : Case
+        Pocket, speed / (r/min), load / N and oil flow / (L/min).
+    base : BearingParams
+        Parameters the case's overrides are applied to (SI).
+    run : dict of str to Any
+        Keyword arguments of ``run_thermal_case`` (and through it of ``run_case``).
+
+    Returns
+    -------
+    dict of str to Any
+        The row, columns ``COLUMNS``: temperatures / degC, viscosity / (Pa s), powers / W, wall time / s.
+    """
     p = base.replace(operating__inner_speed_rpm=case.speed_rpm, operating__radial_load=case.load_N,
                      **POCKETS[case.pocket])
     t0 = time.perf_counter()
@@ -93,6 +140,18 @@ def run_one(case: Case, base: BearingParams, run: dict[str, Any]) -> dict[str, A
 
 
 def read_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of a study CSV.
+
+    Parameters
+    ----------
+    path : Path
+        The CSV.
+
+    Returns
+    -------
+    list of dict of str to str
+        The rows as text; empty when the file does not exist.
+    """
     if not path.is_file():
         return []
     with open(path, newline="") as fh:
@@ -110,7 +169,26 @@ def _write_rows(path: Path, rows: list[dict[str, Any]]) -> None:
 
 def run_study(csv_path: Path, sweeps: Iterable[str], base: BearingParams, run: dict[str, Any],
               progress: bool = True) -> list[dict[str, str]]:
-    """Run the cases not yet in ``csv_path`` and append their rows (rewritten atomically per case)."""
+    """Run the cases not yet in ``csv_path`` and append their rows (rewritten atomically per case).
+
+    Parameters
+    ----------
+    csv_path : Path
+        The study CSV (created or extended).
+    sweeps : iterable of str
+        ``"speed"``, ``"load"`` and/or ``"oil"``.
+    base : BearingParams
+        Parameters the cases' overrides are applied to.
+    run : dict of str to Any
+        Keyword arguments of ``run_thermal_case``.
+    progress : bool
+        One line per case on stderr.
+
+    Returns
+    -------
+    list of dict of str to str
+        All rows of the CSV, the new ones included.
+    """
     rows = read_rows(csv_path)
     done = {tuple(r[c] for c in KEY) for r in rows}
     csv_path.parent.mkdir(parents=True, exist_ok=True)
@@ -133,7 +211,17 @@ CASE_KEYS = ("temperatures_C", "heat_flow_W", "heat_sources_W", "thermal_conduct
 
 def record_case(run_folder: Path, json_out: Path, figures: Path) -> None:
     """Keep the thermal part of one case's summary.json (``json_out``) and, if the run drew them, its
-    two thermal figures (copied into ``figures`` as <json name>_network.png, <json name>_warmup.png)."""
+    two thermal figures (copied into ``figures`` as <json name>_network.png, <json name>_warmup.png).
+
+    Parameters
+    ----------
+    run_folder : Path
+        A case's output folder (holds summary.json).
+    json_out : Path
+        The JSON file to write.
+    figures : Path
+        Folder of the copied figures.
+    """
     import json
     import shutil
 
@@ -148,7 +236,18 @@ def record_case(run_folder: Path, json_out: Path, figures: Path) -> None:
 
 
 def markdown_table(rows: list[dict[str, str]]) -> str:
-    """The CSV as the table of docs/thermal.md (temperatures in degC, powers in W)."""
+    """The CSV as the table of docs/thermal.md (temperatures in degC, powers in W).
+
+    Parameters
+    ----------
+    rows : list of dict of str to str
+        Rows of the study CSV.
+
+    Returns
+    -------
+    str
+        The Markdown table, sorted by pocket, oil flow, load and speed.
+    """
     head = ("| pocket | r/min | N | L/min | inner ring | rollers | cage | outer ring | oil | housing | film "
             "| eta / mPa s | power | power at 40 °C | iterations |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
@@ -167,7 +266,20 @@ def markdown_table(rows: list[dict[str, str]]) -> str:
 def study_figures(rows: list[dict[str, str]], folder: Path) -> list[Path]:
     """One figure per sweep: node temperatures of the V and the arc pocket over the swept variable, and
     the dissipated power, coupled and at the inlet viscosity; a case whose iteration did not converge is
-    drawn hollow."""
+    drawn hollow.
+
+    Parameters
+    ----------
+    rows : list of dict of str to str
+        Rows of the study CSV.
+    folder : Path
+        Where the figures go.
+
+    Returns
+    -------
+    list of Path
+        The figures written.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
