@@ -53,7 +53,23 @@ FILE_MODE = 0o644
 # -- strict JSON ---------------------------------------------------------------------------------------
 def strict_jsonable(obj: Any) -> Any:
     """A copy of ``obj`` that ``json.dumps(allow_nan=False)`` accepts: non-finite floats -> None,
-    numpy scalars and arrays -> Python numbers and lists, tuples -> lists."""
+    numpy scalars and arrays -> Python numbers and lists, tuples -> lists.
+
+    Parameters
+    ----------
+    obj : Any
+        Nested dicts, lists, tuples, numbers, strings, numpy values and paths.
+
+    Returns
+    -------
+    Any
+        The converted copy (dict keys as str, paths as str).
+
+    Raises
+    ------
+    TypeError
+        For any other type.
+    """
     try:
         import numpy as np
     except ImportError:  # pragma: no cover - numpy is a dependency
@@ -81,7 +97,25 @@ def strict_jsonable(obj: Any) -> Any:
 
 
 def strict_json(obj: Any, indent: int | None = 2) -> str:
-    """JSON text of ``obj`` with ``null`` for every NaN or infinity (never the non-JSON ``NaN``)."""
+    """JSON text of ``obj`` with ``null`` for every NaN or infinity (never the non-JSON ``NaN``).
+
+    Parameters
+    ----------
+    obj : Any
+        As for ``strict_jsonable``.
+    indent : int or None
+        Indentation of ``json.dumps``.
+
+    Returns
+    -------
+    str
+        The JSON text.
+
+    Raises
+    ------
+    TypeError
+        For a value that cannot be converted.
+    """
     return json.dumps(strict_jsonable(obj), indent=indent, allow_nan=False)
 
 
@@ -96,7 +130,20 @@ def _umask_mode(mode: int) -> int:
 def atomic_path(target: str | Path, mode: int = FILE_MODE) -> Iterator[Path]:
     """Yield a temporary path beside ``target`` for a writer that needs a file name (figures,
     animations, ``numpy.savez``); on success it is renamed over ``target``, on failure removed.
-    The name keeps ``target``'s suffix, so writers choosing a format by suffix work."""
+    The name keeps ``target``'s suffix, so writers choosing a format by suffix work.
+
+    Parameters
+    ----------
+    target : str or Path
+        The file to write (its folder is created).
+    mode : int
+        Permission bits of the file (less the umask).
+
+    Yields
+    ------
+    Path
+        The temporary path to write.
+    """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=f".tmp{target.suffix}", dir=target.parent)
@@ -113,7 +160,22 @@ def atomic_path(target: str | Path, mode: int = FILE_MODE) -> Iterator[Path]:
 
 def atomic_write_bytes(path: str | Path, data: bytes, mode: int = FILE_MODE) -> Path:
     """Write ``data`` to ``path`` atomically (temporary file beside it, fsync, ``os.replace``).
-    On any failure the temporary file is removed and an existing ``path`` is left untouched."""
+    On any failure the temporary file is removed and an existing ``path`` is left untouched.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    data : bytes
+        Its content.
+    mode : int
+        Permission bits (less the umask).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = Path(path)
     with atomic_path(path, mode) as tmp:
         with open(tmp, "wb") as fh:
@@ -124,7 +186,22 @@ def atomic_write_bytes(path: str | Path, data: bytes, mode: int = FILE_MODE) -> 
 
 
 def atomic_write_text(path: str | Path, text: str, mode: int = FILE_MODE) -> Path:
-    """Write ``text`` (UTF-8, newlines as given) to ``path`` atomically; see :func:`atomic_write_bytes`."""
+    """Write ``text`` (UTF-8, newlines as given) to ``path`` atomically; see :func:`atomic_write_bytes`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    text : str
+        Its content.
+    mode : int
+        Permission bits (less the umask).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return atomic_write_bytes(path, text.encode("utf-8"), mode)
 
 
@@ -159,7 +236,18 @@ def update_generated_pages(pages: Mapping[Path, str], check: bool, script: str) 
 
 # -- output folders --------------------------------------------------------------------------------------
 def read_manifest(folder: str | Path) -> dict[str, Any] | None:
-    """The manifest of ``folder`` when it is a valid one of this program, else None."""
+    """The manifest of ``folder`` when it is a valid one of this program, else None.
+
+    Parameters
+    ----------
+    folder : str or Path
+        A folder.
+
+    Returns
+    -------
+    dict of str to Any or None
+        The manifest (``program``, ``version``, ``kind``, ``written_utc``, ``files``, ...).
+    """
     p = Path(folder) / MANIFEST
     try:
         doc = json.loads(p.read_text(encoding="utf-8"))
@@ -175,7 +263,22 @@ def _files_under(folder: Path) -> list[str]:
 
 
 def write_manifest(folder: str | Path, kind: str, extra: dict[str, Any] | None = None) -> Path:
-    """Write the manifest of ``folder`` listing every file now in it (the manifest itself excluded)."""
+    """Write the manifest of ``folder`` listing every file now in it (the manifest itself excluded).
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder.
+    kind : str
+        The kind of output (e.g. ``"case"``, ``"study"``).
+    extra : dict of str to Any, optional
+        Further entries of the manifest.
+
+    Returns
+    -------
+    Path
+        The manifest file.
+    """
     from vpocket_crb import __version__
 
     folder = Path(folder)
@@ -187,7 +290,25 @@ def write_manifest(folder: str | Path, kind: str, extra: dict[str, Any] | None =
 
 def add_to_manifest(folder: str | Path, files: list[str | Path]) -> bool:
     """List ``files`` (paths inside ``folder``) in its manifest, if it has one (e.g. an animation
-    written into a case output), so that they count as this program's output.  True if listed."""
+    written into a case output), so that they count as this program's output.  True if listed.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder with the manifest.
+    files : list of str or Path
+        Files inside ``folder``.
+
+    Returns
+    -------
+    bool
+        Whether the folder has a manifest (and the files were listed).
+
+    Raises
+    ------
+    ValueError
+        If a file lies outside ``folder``.
+    """
     folder = Path(folder)
     man = read_manifest(folder)
     if man is None:
@@ -224,7 +345,29 @@ def check_output_folder(path: str | Path | None, option: str = "--out", kind: st
     under, an existing file; a symbolic link; an existing non-empty folder without this
     program's manifest, with a manifest of another ``kind``, or (``replace``: it will be
     replaced as a whole) holding files its manifest does not list; a place that cannot be
-    written.  Nothing is created."""
+    written.  Nothing is created.
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The output folder given.
+    option : str
+        The command-line option the messages name.
+    kind : str
+        The kind of output the folder must hold if it is an earlier output.
+    replace : bool
+        The folder will be replaced as a whole.
+
+    Returns
+    -------
+    Path
+        The folder, absolute and resolved.
+
+    Raises
+    ------
+    OutputPathError
+        As listed above.
+    """
     text = "" if path is None else str(path)
     if not text.strip():
         raise OutputPathError(f"{option} is empty (an unset shell variable?): give an output folder")
@@ -292,7 +435,18 @@ def _exchange(a: Path, b: Path) -> bool:
 
 def remove_own_output(folder: str | Path) -> list[str]:
     """Delete the files ``folder``'s manifest lists (and the manifest), then the folders left empty.
-    Anything not listed stays; returns what stayed."""
+    Anything not listed stays; returns what stayed.
+
+    Parameters
+    ----------
+    folder : str or Path
+        An output folder.
+
+    Returns
+    -------
+    list of str
+        Paths, relative to ``folder``, of the files that stayed (all of them without a manifest).
+    """
     folder = Path(folder)
     man = read_manifest(folder)
     if man is None:
@@ -316,7 +470,31 @@ def replace_folder(out: str | Path, fill: Callable[[Path], None], kind: str = "c
     """Write a folder atomically: ``fill(tmp)`` writes into a new temporary sibling of ``out``, a
     manifest is added, and the sibling takes ``out``'s place (an earlier output of this program
     is swapped out in one rename, then its listed files are removed).  ``out`` is checked by
-    :func:`check_output_folder` first; on any failure ``out`` is left as it was."""
+    :func:`check_output_folder` first; on any failure ``out`` is left as it was.
+
+    Parameters
+    ----------
+    out : str or Path
+        The output folder.
+    fill : callable
+        ``fill(tmp)`` writes the folder's files into ``tmp``.
+    kind : str
+        The kind of output (manifest).
+    option : str
+        The command-line option the messages name.
+    extra : dict of str to Any, optional
+        Further entries of the manifest.
+
+    Returns
+    -------
+    Path
+        The output folder, absolute.
+
+    Raises
+    ------
+    OutputPathError
+        If ``out`` may not receive the output (``check_output_folder``), before ``fill`` runs.
+    """
     out = check_output_folder(out, option=option, kind=kind)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.new-", dir=out.parent))
@@ -375,6 +553,13 @@ class FolderLock:
         self.held = False
 
     def acquire(self) -> None:
+        """Take the lock (a stale lock of a process that no longer exists on this host is taken over).
+
+        Raises
+        ------
+        FolderLockedError
+            If another live process holds it.
+        """
         self.path.parent.mkdir(parents=True, exist_ok=True)
         for _ in range(3):
             try:
@@ -411,6 +596,8 @@ class FolderLock:
         return doc if isinstance(doc, dict) else {}
 
     def release(self) -> None:
+        """Release the lock if this object holds it (a lock file of another holder is left alone).
+        """
         if self.held and self._read().get("token") == self.token:
             with contextlib.suppress(FileNotFoundError):
                 self.path.unlink()
@@ -427,7 +614,20 @@ class FolderLock:
 def output_lock(target: str | Path, option: str = "--out") -> FolderLock:
     """The lock of an output (a folder replaced as a whole, or a single file): a lock file beside it,
     ``.<name>.vpocket-crb.lock``, so that it survives the folder's atomic exchange.  Two runs into one
-    output cannot both succeed: the second is refused (:class:`FolderLockedError`) while the first runs."""
+    output cannot both succeed: the second is refused (:class:`FolderLockedError`) while the first runs.
+
+    Parameters
+    ----------
+    target : str or Path
+        The output folder or file.
+    option : str
+        The command-line option the messages name.
+
+    Returns
+    -------
+    FolderLock
+        The lock, not yet taken.
+    """
     target = Path(target)
     return FolderLock(target, option=option, path=target.parent / f".{target.name}{LOCK_NAME}")
 
@@ -435,7 +635,18 @@ def output_lock(target: str | Path, option: str = "--out") -> FolderLock:
 # -- single output files ---------------------------------------------------------------------------------
 def manifest_listing(path: str | Path) -> Path | None:
     """The folder whose manifest lists ``path`` (the nearest enclosing folder with a valid manifest), or
-    None when no manifest lists it."""
+    None when no manifest lists it.
+
+    Parameters
+    ----------
+    path : str or Path
+        A file.
+
+    Returns
+    -------
+    Path or None
+        The folder, or None.
+    """
     p = Path(path).resolve()
     for folder in p.parents:
         man = read_manifest(folder)
@@ -451,7 +662,25 @@ def check_output_file(path: str | Path | None, option: str) -> Path:
     A new file may be written wherever the folder can be written; an existing one only when a manifest
     of this program lists it (an earlier output, e.g. an animation added to a case folder).  Refused
     (:class:`OutputPathError` naming ``option``): an empty path, a folder, a symbolic link, a path under a
-    file, a file no manifest lists, a place that cannot be written.  Nothing is created."""
+    file, a file no manifest lists, a place that cannot be written.  Nothing is created.
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The output file given.
+    option : str
+        The command-line option the messages name.
+
+    Returns
+    -------
+    Path
+        The file, absolute and resolved.
+
+    Raises
+    ------
+    OutputPathError
+        As listed above.
+    """
     text = "" if path is None else str(path)
     if not text.strip():
         raise OutputPathError(f"{option} is empty (an unset shell variable?): give an output file")
@@ -477,7 +706,22 @@ def check_output_file(path: str | Path | None, option: str) -> Path:
 
 
 def check_own_files(folder: str | Path, names: list[str], option: str = "--out") -> None:
-    """Refuse (:class:`OutputPathError`) when a file ``folder / name`` exists that no manifest lists."""
+    """Refuse (:class:`OutputPathError`) when a file ``folder / name`` exists that no manifest lists.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder.
+    names : list of str
+        File names inside it.
+    option : str
+        The command-line option the messages name.
+
+    Raises
+    ------
+    OutputPathError
+        If such a file exists.
+    """
     for name in names:
         f = Path(folder) / name
         if f.exists() and manifest_listing(f) is None:
@@ -513,7 +757,13 @@ def record_own_files(folder: str | Path, files: list[str | Path], kind: str) -> 
 
 
 def list_in_manifest(files: list[str | Path]) -> None:
-    """Add each of ``files`` to the manifest of the nearest enclosing folder that has one (if any)."""
+    """Add each of ``files`` to the manifest of the nearest enclosing folder that has one (if any).
+
+    Parameters
+    ----------
+    files : list of str or Path
+        Files written by this program.
+    """
     for f in files:
         p = Path(f).resolve()
         for folder in p.parents:
