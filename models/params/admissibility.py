@@ -38,7 +38,18 @@ class Bound:
     integer: bool = False
 
     def contains(self, value: Any) -> bool:
-        """True when ``value`` is a number (an integer if required) inside the range."""
+        """True when ``value`` is a number (an integer if required) inside the range.
+
+        Parameters
+        ----------
+        value : Any
+            A value in the bound's SI unit.
+
+        Returns
+        -------
+        bool
+            Whether it is admissible (a bool or a non-finite number never is).
+        """
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
             return False
         if self.integer and not isinstance(value, int):
@@ -48,7 +59,13 @@ class Bound:
         return above and below
 
     def text(self) -> str:
-        """The range as ``[lo, hi] unit`` (``(`` for an open end)."""
+        """The range as ``[lo, hi] unit`` (``(`` for an open end).
+
+        Returns
+        -------
+        str
+            The range, e.g. ``[0, 90] deg``.
+        """
         kind = "an integer in " if self.integer else ""
         unit = "" if self.unit == "-" else f" {self.unit}"
         return (f"{kind}{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}{')' if self.hi_open else ']'}"
@@ -161,7 +178,18 @@ MAX_RUN_TEMPERATURE_C = 250.0
 
 # -- the keys of a parameter set ---------------------------------------------------------------------
 def leaf_values(params: BearingParams) -> Iterator[tuple[str, Any]]:
-    """Every parameter of ``params`` as (``group.field`` or ``materials.<part>.field``, value)."""
+    """Every parameter of ``params`` as (``group.field`` or ``materials.<part>.field``, value).
+
+    Parameters
+    ----------
+    params : BearingParams
+        The parameter set.
+
+    Yields
+    ------
+    tuple of (str, Any)
+        Key and value (SI).
+    """
     for grp in dataclasses.fields(params):
         sub = getattr(params, grp.name)
         for f in dataclasses.fields(sub):
@@ -174,7 +202,13 @@ def leaf_values(params: BearingParams) -> Iterator[tuple[str, Any]]:
 
 
 def parameter_keys() -> list[str]:
-    """Every parameter key of the parameter set."""
+    """Every parameter key of the parameter set.
+
+    Returns
+    -------
+    list of str
+        Keys in field order (``leaf_values``).
+    """
     return [k for k, _ in leaf_values(BearingParams())]
 
 
@@ -187,7 +221,24 @@ def _fmt(value: Any) -> str:
 
 
 def check_value(key: str, value: Any, bounds: Mapping[str, Bound] = PARAMETER_BOUNDS) -> None:
-    """Raise ParameterError naming ``key``, ``value`` and the admissible range when it lies outside."""
+    """Raise ParameterError naming ``key``, ``value`` and the admissible range when it lies outside.
+
+    Parameters
+    ----------
+    key : str
+        Parameter key, e.g. ``"pocket.alpha_deg"``.
+    value : Any
+        The value given (SI or the unit the bound names).
+    bounds : mapping of str to Bound
+        The ranges.
+
+    Raises
+    ------
+    KeyError
+        If ``key`` has no range in ``bounds``.
+    ParameterError
+        If ``value`` is outside its range.
+    """
     b = bounds[key]
     if not b.contains(value):
         verb = "be" if b.integer else "lie in"
@@ -198,7 +249,18 @@ def check_given(values: Mapping[str, Any]) -> None:
     """Check each value the user gave (``key -> value``, from a file or an option) against its own range
     before a parameter set is built, so that the message names that key, its value and its range (a
     relation between keys could otherwise speak first).  Keys without a range here (unknown ones, the
-    run options) are left to their own readers."""
+    run options) are left to their own readers.
+
+    Parameters
+    ----------
+    values : mapping of str to Any
+        Key -> value as given.
+
+    Raises
+    ------
+    ParameterError
+        For a value outside its range or not among its choices.
+    """
     bounds = {**PARAMETER_BOUNDS, **THERMAL_BOUNDS}
     for key, value in values.items():
         if key in PARAMETER_CHOICES and value not in PARAMETER_CHOICES[key]:
@@ -209,7 +271,18 @@ def check_given(values: Mapping[str, Any]) -> None:
 
 def file_values(tables: Mapping[str, Any]) -> dict[str, Any]:
     """The values a parameter file's tables set, by key (``group.field``, ``materials.<part>.field``,
-    ``thermal.field``); the ``[run]`` table is read by its own reader."""
+    ``thermal.field``); the ``[run]`` table is read by its own reader.
+
+    Parameters
+    ----------
+    tables : mapping of str to Any
+        The tables of a parameter file (``read_toml``).
+
+    Returns
+    -------
+    dict of str to Any
+        Key -> value as written in the file.
+    """
     out: dict[str, Any] = {}
     for grp, sub in tables.items():
         if grp == "run" or not isinstance(sub, dict):
@@ -228,7 +301,24 @@ def traction_range(A: float, B: float, C: float, D: float) -> tuple[float, float
 
     mu'(u) = exp(-C u) (B - C (A + B u)) changes sign once, from + to -, so the curve's only
     stationary point u* = 1/C - A/B (B > 0) is a maximum: the lowest value is at u = 0 (A + D) or
-    at high slip (D), the highest at max(u*, 0) or u = 0."""
+    at high slip (D), the highest at max(u*, 0) or u = 0.
+
+    Parameters
+    ----------
+    A : float
+        Coefficient A / -.
+    B : float
+        Coefficient B / (s/m).
+    C : float
+        Coefficient C / (s/m), > 0.
+    D : float
+        Coefficient D / -.
+
+    Returns
+    -------
+    lowest, highest : float
+        Extreme traction coefficients / -.
+    """
     lowest = min(A + D, D)
     u_star = max(1.0 / C - A / B, 0.0) if B > 0.0 else 0.0
     highest = max((A + B * u_star) * math.exp(-C * u_star) + D, A + D, D)
@@ -263,7 +353,22 @@ def _check_lands(p: BearingParams) -> None:
 
 def check_viscosity(law: Callable[[float], float], t_lo: float, t_hi: float, what: str) -> None:
     """Raise ParameterError unless ``law(T)`` (Pa s) is finite and within [MIN_VISCOSITY, MAX_VISCOSITY]
-    at ``t_lo`` and ``t_hi`` / degC (both laws of the package are monotonic in T)."""
+    at ``t_lo`` and ``t_hi`` / degC (both laws of the package are monotonic in T).
+
+    Parameters
+    ----------
+    law : callable
+        ``law(T_degC)`` / (Pa s).
+    t_lo, t_hi : float
+        Lowest and highest temperature / degC the run can reach.
+    what : str
+        What the law comes from, for the message.
+
+    Raises
+    ------
+    ParameterError
+        If the viscosity is not finite or outside [MIN_VISCOSITY, MAX_VISCOSITY] at either end.
+    """
     for t in (t_lo, t_hi):
         try:
             eta = law(t)
@@ -278,13 +383,36 @@ def check_viscosity(law: Callable[[float], float], t_lo: float, t_hi: float, wha
 
 
 def lubricant_what(p: BearingParams) -> str:
+    """The lubricant's viscosity inputs as text, for messages.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The parameter set (SI).
+
+    Returns
+    -------
+    str
+        Viscosity / (Pa s), its reference temperature / degC and temperature coefficient / (1/degC).
+    """
     lub = p.lubricant
     return (f"lubricant.viscosity = {lub.viscosity:g} Pa s at lubricant.reference_temperature_C = "
             f"{lub.reference_temperature_C:g}, lubricant.temperature_viscosity = {lub.temperature_viscosity:g} 1/degC")
 
 
 def reynolds_law(p: BearingParams) -> Callable[[float], float]:
-    """eta(T / degC) of the parameter set's Reynolds law, evaluated in logarithms (no overflow)."""
+    """eta(T / degC) of the parameter set's Reynolds law, evaluated in logarithms (no overflow).
+
+    Parameters
+    ----------
+    p : BearingParams
+        The parameter set (SI).
+
+    Returns
+    -------
+    callable
+        ``eta(T_degC)`` / (Pa s).
+    """
     lub = p.lubricant
     return lambda T: math.exp(math.log(lub.viscosity) - lub.temperature_viscosity * (T - lub.reference_temperature_C))
 
@@ -292,7 +420,18 @@ def reynolds_law(p: BearingParams) -> Callable[[float], float]:
 def min_speed_rpm(p: BearingParams) -> float:
     """Lowest inner-ring speed / (r/min) at which slip means something: the epicyclic surface speed of
     the rollers relative to the cage, r |omega_r - omega_c| = omega_i r (d_m/D - D/d_m) / 2, equals
-    :data:`SLIP_SPEED_FACTOR` times the friction regularisation speed."""
+    :data:`SLIP_SPEED_FACTOR` times the friction regularisation speed.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The parameter set (SI).
+
+    Returns
+    -------
+    float
+        The speed / (r/min).
+    """
     g = p.geometry
     D, dm = g.roller_diameter, 0.5 * (g.bore_diameter + g.outside_diameter)
     per_rad_s = 0.5 * (0.5 * D) * (dm / D - D / dm)  # m/s of relative surface speed per rad/s
@@ -382,7 +521,20 @@ def _distance(value: float, default: float, b: Bound) -> float:
 
 def likely_culprits(p: BearingParams, n: int = 3) -> list[str]:
     """The inputs of ``p`` that lie farthest from their defaults within their admissible ranges, most
-    distant first (at most ``n``), each as ``key = value (default d, admissible range)``."""
+    distant first (at most ``n``), each as ``key = value (default d, admissible range)``.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The parameter set (SI).
+    n : int
+        Most entries returned.
+
+    Returns
+    -------
+    list of str
+        The descriptions (the roller count and inputs at their default are never named).
+    """
     defaults = dict(leaf_values(BearingParams()))
     scored: list[tuple[float, str]] = []
     for key, value in leaf_values(p):
@@ -399,7 +551,20 @@ def likely_culprits(p: BearingParams, n: int = 3) -> list[str]:
 
 
 def explain_failure(p: BearingParams, message: str) -> str:
-    """``message`` followed by the inputs most likely responsible (:func:`likely_culprits`), if any."""
+    """``message`` followed by the inputs most likely responsible (:func:`likely_culprits`), if any.
+
+    Parameters
+    ----------
+    p : BearingParams
+        The parameter set (SI).
+    message : str
+        The failure's message.
+
+    Returns
+    -------
+    str
+        The extended message.
+    """
     culprits = likely_culprits(p)
     if not culprits:
         return message
@@ -418,7 +583,20 @@ THERMAL_SETS: dict[str, str] = {
 
 def file_keys(tables: Mapping[str, Any], where: str) -> dict[str, str]:
     """The parameter keys a parameter file's tables set, each with where it came from (``where [group] key``);
-    the ``[run]`` and ``[thermal]`` tables count as ``run`` and ``thermal`` keys."""
+    the ``[run]`` and ``[thermal]`` tables count as ``run`` and ``thermal`` keys.
+
+    Parameters
+    ----------
+    tables : mapping of str to Any
+        The tables of a parameter file (``read_toml``).
+    where : str
+        The file, for the origins.
+
+    Returns
+    -------
+    dict of str to str
+        Key -> origin; an empty table gives ``group.*``.
+    """
     out: dict[str, str] = {}
     for grp, sub in tables.items():
         if not isinstance(sub, dict):
@@ -464,7 +642,18 @@ def check_no_effect(given: Mapping[str, str], p: BearingParams, thermal: bool) -
 
 
 def bounds_table(bounds: Mapping[str, Bound] | None = None) -> str:
-    """The admissible ranges as a Markdown table (docs/input_checks.md holds it; a test keeps them equal)."""
+    """The admissible ranges as a Markdown table (docs/input_checks.md holds it; a test keeps them equal).
+
+    Parameters
+    ----------
+    bounds : mapping of str to Bound, optional
+        The ranges; default the parameter and thermal ranges.
+
+    Returns
+    -------
+    str
+        The Markdown table.
+    """
     rows = ["| key | admissible | why |", "|---|---|---|"]
     for key, b in (PARAMETER_BOUNDS | THERMAL_BOUNDS if bounds is None else bounds).items():
         rows.append(f"| `{key}` | {b.text()} | {b.reason} |")
