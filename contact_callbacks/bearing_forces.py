@@ -359,7 +359,28 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
 
     q, qd are absolute coordinates [x, y, phi] per node.  With do_rec, per-roller values
     go to rec (Z x N_REC) and global ones to grec.  A penetration beyond par[pen_limit]
-    sets flag = [1, body, contact, t] once."""
+    sets flag = [1, body, contact, t] once.
+
+    Parameters
+    ----------
+    t : float
+        Time / s.
+    q, qd : ndarray
+        Coordinates [x / m, y / m, phi / rad] per node (inner ring, Z rollers, cage), then the
+        accumulators / J, and their rates, shape (3 (Z + 2) + N_ACC,).
+    par : ndarray
+        Kernel parameters (layout ``P_*`` of ``contact_callbacks.kernel_layout``, SI), length N_PAR.
+    F : ndarray
+        Output, shape of ``q``: forces / N on x, y, moments / (N m) on phi, powers / W on the accumulators.
+    rec : ndarray
+        Output, shape (Z, N_REC): per-roller forces / N, speeds / (m/s), powers / W (columns ``REC_NAMES``).
+    grec : ndarray
+        Output, shape (N_GREC,): global values (columns ``GREC_NAMES``).
+    flag : ndarray
+        Divergence flag [code, body, contact, t / s], length N_FLAG; set once.
+    do_rec : bool
+        Also fill ``rec`` and ``grec``.
+    """
     Z = int(par[P_Z])
     r = par[P_R]
     l = par[P_L]
@@ -739,7 +760,24 @@ def bearing_forces(t, q, qd, par, F, rec, grec, flag, do_rec):
 
 
 def make_buffers(n_rollers: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Force vector, per-roller record, global record and divergence flag arrays."""
+    """Force vector, per-roller record, global record and divergence flag arrays.
+
+    Parameters
+    ----------
+    n_rollers : int
+        Number of rollers Z.
+
+    Returns
+    -------
+    F : ndarray
+        Zeros, shape (3 (Z + 2) + N_ACC,).
+    rec : ndarray
+        Zeros, shape (Z, N_REC).
+    grec : ndarray
+        Zeros, shape (N_GREC,).
+    flag : ndarray
+        Zeros, shape (N_FLAG,).
+    """
     n = 3 * (n_rollers + 2) + N_ACC
     return np.zeros(n), np.zeros((n_rollers, N_REC)), np.zeros(N_GREC), np.zeros(N_FLAG)
 
@@ -781,6 +819,26 @@ def evaluate_forces(t: float, q: np.ndarray, qd: np.ndarray, par: np.ndarray, F:
     would compile a second, identical specialisation (about 5 s on a first run). This function passes
     read-only views instead, so one compiled form serves both. Arguments and results as
     :func:`bearing_forces` (SI units; F, rec, grec and flag are written in place).
+
+    Parameters
+    ----------
+    t : float
+        Time / s.
+    q, qd : ndarray
+        Coordinates [x / m, y / m, phi / rad] per node (inner ring, Z rollers, cage), then the
+        accumulators / J, and their rates, shape (3 (Z + 2) + N_ACC,).
+    par : ndarray
+        Kernel parameters (layout ``P_*`` of ``contact_callbacks.kernel_layout``, SI), length N_PAR.
+    F : ndarray
+        Output, shape of ``q``: forces / N on x, y, moments / (N m) on phi, powers / W on the accumulators.
+    rec : ndarray
+        Output, shape (Z, N_REC): per-roller forces / N, speeds / (m/s), powers / W (columns ``REC_NAMES``).
+    grec : ndarray
+        Output, shape (N_GREC,): global values (columns ``GREC_NAMES``).
+    flag : ndarray
+        Divergence flag [code, body, contact, t / s], length N_FLAG; set once.
+    do_rec : bool
+        Also fill ``rec`` and ``grec``.
     """
     q_view = q.view()
     qd_view = qd.view()
@@ -796,7 +854,19 @@ def callback_forces(t, q_bytes, qd_bytes, ws, do_rec):
 
     The same computation with five arguments instead of nine, two of them byte strings: numba
     unboxes every argument of a call from Python, and a bytes object is cheaper to unbox than an
-    array, so the Exudyn callback, called four times per step, pays less."""
+    array, so the Exudyn callback, called four times per step, pays less.
+
+    Parameters
+    ----------
+    t : float
+        Time / s.
+    q_bytes, qd_bytes : bytes
+        Coordinates (m, rad; accumulators / J) and their rates as float64 buffers.
+    ws : ndarray
+        A ``make_workspace`` workspace; its F, rec, grec and flag views are written.
+    do_rec : bool
+        Also fill the records.
+    """
     q = np.frombuffer(q_bytes, np.float64)
     qd = np.frombuffer(qd_bytes, np.float64)
     z = int(ws[P_Z])

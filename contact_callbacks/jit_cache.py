@@ -13,6 +13,20 @@ from pathlib import Path
 
 
 def invalidate_stale_cache(module_file: str, dependencies: list[str]) -> None:
+    """Remove the cached machine code of a module when its source or a dependency's changed.
+
+    A SHA-256 of the module's and its dependencies' sources is kept beside numba's cache files
+    (``__pycache__/<module>.deps-sha256``); when it differs, the module's ``.nbi``/``.nbc`` files are
+    deleted and the new digest is written.  A read-only checkout is left alone (numba then compiles in
+    memory).
+
+    Parameters
+    ----------
+    module_file : str
+        Source file of the module whose compiled functions are cached.
+    dependencies : list of str
+        Source files of the modules it inlines (``register_jitable`` laws).
+    """
     src = Path(module_file)
     digest = hashlib.sha256()
     for dep in [module_file, *dependencies]:

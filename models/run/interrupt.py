@@ -55,7 +55,18 @@ def check() -> None:
 @contextlib.contextmanager
 def deferred() -> Iterator[None]:
     """Record interrupts instead of raising them (for code that may run inside a solver); raise a
-    recorded one on leaving."""
+    recorded one on leaving.
+
+    Yields
+    ------
+    None
+        Nothing; the context runs with interrupts deferred (nested contexts raise on leaving the outermost).
+
+    Raises
+    ------
+    Interrupted
+        On leaving the outermost context, if an interrupt arrived inside it.
+    """
     _state["defer"] += 1
     try:
         yield
