@@ -34,7 +34,20 @@ COMPONENT_LABELS = {"pocket": "pocket", "raceway_inner": "inner raceway", "racew
 
 
 def case_title(params: BearingParams, summary: dict[str, Any]) -> str:
-    """The operating point as figure titles show it: speed, load, pocket, rollers, engine."""
+    """The operating point as figure titles show it: speed, load, pocket, rollers, engine.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The parameters of the run (SI).
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+
+    Returns
+    -------
+    str
+        The title.
+    """
     op, pk = params.operating, params.pocket
     pocket = (f"V pocket {pk.alpha_deg:g}/{pk.beta_deg:g} deg" if pk.shape == "v" else "arc pocket")
     engine = summary.get("engine")
@@ -44,7 +57,17 @@ def case_title(params: BearingParams, summary: dict[str, Any]) -> str:
 
 def shade_window(ax: Any, summary: dict[str, Any], t_ms: np.ndarray) -> None:
     """Shade the stable-stage window (ms) with its bounds in the legend, and set the time axis to the
-    recorded time plus :data:`TIME_MARGIN` on either side."""
+    recorded time plus :data:`TIME_MARGIN` on either side.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes with time / ms on x.
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    t_ms : ndarray
+        Recorded times / ms.
+    """
     t0, t1 = (1e3 * v for v in summary["stable_window_s"])
     state = "converged" if summary["stable_converged"] else "NOT converged"
     ax.axvspan(t0, t1, color="tab:green", alpha=0.12,
@@ -63,7 +86,24 @@ def _block_mean(t: np.ndarray, y: np.ndarray, n: int = 50) -> tuple[np.ndarray, 
 
 def pocket_power_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams,
                         paper: dict[str, np.ndarray]) -> Figure:
-    """The paper's Fig. 5: pocket frictional power over time, eq. (14) and as dissipated / W."""
+    """The paper's Fig. 5: pocket frictional power over time, eq. (14) and as dissipated / W.
+
+    Parameters
+    ----------
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    arr : dict of str to ndarray
+        The recording (``t`` / s, ``q``, ``qd``, ``acc`` / J, ``rec``, ``grec``).
+    params : BearingParams
+        The parameters of the run (SI).
+    paper : dict of str to ndarray
+        Eqs. 14-18 per sample / W (``paper_power_series``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     tm = arr["t"] * 1e3
     rec = arr["rec"].astype(float)
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -82,7 +122,22 @@ def pocket_power_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], par
 
 def speeds_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams) -> Figure:
     """Slip of the cage and of the rollers' mean spin against their epicyclic speeds / %, their
-    difference (the sliding the outer raceway takes) and the cage speed / (rad/s)."""
+    difference (the sliding the outer raceway takes) and the cage speed / (rad/s).
+
+    Parameters
+    ----------
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    arr : dict of str to ndarray
+        The recording (``t`` / s, ``q``, ``qd``, ``acc`` / J, ``rec``, ``grec``).
+    params : BearingParams
+        The parameters of the run (SI).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     t = arr["t"]
     tm = t * 1e3
     z = params.geometry.n_rollers
@@ -114,7 +169,22 @@ def speeds_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], params: B
 
 
 def pocket_forces_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams) -> Figure:
-    """The largest normal force on each pocket wall over the rollers / N, over time."""
+    """The largest normal force on each pocket wall over the rollers / N, over time.
+
+    Parameters
+    ----------
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    arr : dict of str to ndarray
+        The recording (``t`` / s, ``q``, ``qd``, ``acc`` / J, ``rec``, ``grec``).
+    params : BearingParams
+        The parameters of the run (SI).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     tm = arr["t"] * 1e3
     rec = arr["rec"].astype(float)
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -134,7 +204,20 @@ def pocket_forces_figure(summary: dict[str, Any], arr: dict[str, np.ndarray], pa
 
 def power_breakdown_figure(summary: dict[str, Any], params: BearingParams) -> Figure:
     """Stable-stage mean power per component by the paper's eqs. (14)-(17) and their sum (18), beside
-    the power dissipated in the model, each with its standard error as an error bar / W."""
+    the power dissipated in the model, each with its standard error as an error bar / W.
+
+    Parameters
+    ----------
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    params : BearingParams
+        The parameters of the run (SI).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     comps = list(COMPONENT_EQUATIONS)
     x = np.arange(len(comps), dtype=float)
     x[-1] += 0.5  # the total, eq. (18), set apart from the components
@@ -159,7 +242,21 @@ def power_breakdown_figure(summary: dict[str, Any], params: BearingParams) -> Fi
 
 def case_figures(out: Path, summary: dict[str, Any], arr: dict[str, np.ndarray], params: BearingParams,
                  paper: dict[str, np.ndarray]) -> None:
-    """Write pocket_power.png, speeds.png, pocket_forces.png and power_breakdown.png into ``out``."""
+    """Write pocket_power.png, speeds.png, pocket_forces.png and power_breakdown.png into ``out``.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder.
+    summary : dict of str to Any
+        The run's summary (``run_case``; window / s, powers / W, speeds / (rad/s)).
+    arr : dict of str to ndarray
+        The recording (``t`` / s, ``q``, ``qd``, ``acc`` / J, ``rec``, ``grec``).
+    params : BearingParams
+        The parameters of the run (SI).
+    paper : dict of str to ndarray
+        Eqs. 14-18 per sample / W (``paper_power_series``).
+    """
     figures = {"pocket_power.png": pocket_power_figure(summary, arr, params, paper),
                "speeds.png": speeds_figure(summary, arr, params),
                "pocket_forces.png": pocket_forces_figure(summary, arr, params),

@@ -31,7 +31,18 @@ SHRINK = 24
 
 
 def operating_title(params: Any) -> str:
-    """The operating point of a thermal run as its figures' titles show it."""
+    """The operating point of a thermal run as its figures' titles show it.
+
+    Parameters
+    ----------
+    params : BearingParams
+        The parameters of the run.
+
+    Returns
+    -------
+    str
+        Speed / (r/min), load / N, pocket and rollers as text.
+    """
     op, pk, oil = params.operating, params.pocket, params.lubricant
     pocket = f"V pocket {pk.alpha_deg:g}/{pk.beta_deg:g} deg" if pk.shape == "v" else "arc pocket"
     return (f"{op.inner_speed_rpm:.0f} r/min, {op.radial_load:g} N, {pocket}, "
@@ -56,7 +67,22 @@ def _label_place(xa: float, ya: float, xb: float, yb: float, side: float = 1.0, 
 def draw_network(net: Network, ss: SteadyState, title: str = "") -> Any:
     """The network as a matplotlib Figure: nodes with their temperatures (text gid ``node``), heat flows
     as red arrows from the warmer to the colder side with their labels (gid ``flow``), the oil stream
-    as a blue arrow from the inlet to the oil with the heat it carries away (gid ``stream``)."""
+    as a blue arrow from the inlet to the oil with the heat it carries away (gid ``stream``).
+
+    Parameters
+    ----------
+    net : Network
+        The network.
+    ss : SteadyState
+        Its steady state (temperatures / degC, flows / W).
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -118,7 +144,19 @@ def draw_network(net: Network, ss: SteadyState, title: str = "") -> Any:
 
 
 def network_figure(path: Path, net: Network, ss: SteadyState, title: str = "") -> None:
-    """Write :func:`draw_network`'s figure to ``path``."""
+    """Write :func:`draw_network`'s figure to ``path``.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file.
+    net : Network
+        The network.
+    ss : SteadyState
+        Its steady state.
+    title : str
+        Figure title.
+    """
     import matplotlib.pyplot as plt
 
     fig = draw_network(net, ss, title)
@@ -127,6 +165,19 @@ def network_figure(path: Path, net: Network, ss: SteadyState, title: str = "") -
 
 
 def warm_up_figure(path: Path, t: Any, T: Any, title: str = "warm-up from ambient at constant heat sources") -> None:
+    """Write the warm-up transient: every node's temperature over time.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file.
+    t : ndarray
+        Times / s (drawn in min).
+    T : ndarray
+        Node temperatures / degC, one column per node of ``NODES``.
+    title : str
+        Figure title.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -145,7 +196,17 @@ def warm_up_figure(path: Path, t: Any, T: Any, title: str = "warm-up from ambien
 
 
 def write_thermal_outputs(out: str | Path, res: Any, plots: bool = True) -> None:
-    """thermal_warmup.csv and, with ``plots``, thermal_network.png and thermal_warmup.png in ``out``."""
+    """thermal_warmup.csv and, with ``plots``, thermal_network.png and thermal_warmup.png in ``out``.
+
+    Parameters
+    ----------
+    out : str or Path
+        An existing folder.
+    res : ThermalResult
+        The coupled result (warm-up t / s, T / degC; network and steady state).
+    plots : bool
+        Also write the two figures.
+    """
     out = Path(out)
     with open(out / "thermal_warmup.csv", "w", newline="") as fh:
         w = csv.writer(fh)

@@ -33,7 +33,20 @@ def _f(s: str | None) -> float:
 
 def plot_sensitivity(csv_path: Path, out_png: Path) -> Path | None:
     """Morris mu* (each output's column scaled to its largest mu*) as a heat map, and the RBD-FAST first-order
-    indices of cage slip and total loss with their 95 % intervals."""
+    indices of cage slip and total loss with their 95 % intervals.
+
+    Parameters
+    ----------
+    csv_path : Path
+        A sensitivity CSV.
+    out_png : Path
+        The figure.
+
+    Returns
+    -------
+    Path or None
+        ``out_png``, or None when there is nothing to plot.
+    """
     rows = _rows(csv_path)
     if not rows:
         return None
@@ -81,7 +94,20 @@ def plot_sensitivity(csv_path: Path, out_png: Path) -> Path | None:
 
 
 def plot_regime(csv_path: Path, out_png: Path) -> Path | None:
-    """Cage slip over load with its 5-95 % band for each speed; the paper's operating points marked."""
+    """Cage slip over load with its 5-95 % band for each speed; the paper's operating points marked.
+
+    Parameters
+    ----------
+    csv_path : Path
+        The regime-map CSV.
+    out_png : Path
+        The figure.
+
+    Returns
+    -------
+    Path or None
+        ``out_png``, or None when there is nothing to plot.
+    """
     rows = _rows(csv_path)
     if not rows:
         return None
@@ -109,7 +135,20 @@ def plot_regime(csv_path: Path, out_png: Path) -> Path | None:
 
 
 def plot_optimum(csv_paths: dict[str, Path], out_png: Path) -> Path | None:
-    """Probability of each (alpha, beta) being the pocket-loss optimum, one 4 x 4 map per load."""
+    """Probability of each (alpha, beta) being the pocket-loss optimum, one 4 x 4 map per load.
+
+    Parameters
+    ----------
+    csv_paths : dict of str to Path
+        Optimum-robustness CSV per load label; missing files are skipped.
+    out_png : Path
+        The figure.
+
+    Returns
+    -------
+    Path or None
+        ``out_png``, or None when there is nothing to plot.
+    """
     present = {k: _rows(p) for k, p in csv_paths.items() if Path(p).is_file()}
     if not present:
         return None
@@ -141,14 +180,38 @@ def plot_optimum(csv_paths: dict[str, Path], out_png: Path) -> Path | None:
 
 
 def figure_names(data_dir: Path) -> list[str]:
-    """The file names :func:`plot_all` may write into its figure folder for the CSVs of ``data_dir``."""
+    """The file names :func:`plot_all` may write into its figure folder for the CSVs of ``data_dir``.
+
+    Parameters
+    ----------
+    data_dir : Path
+        The analysis CSV folder.
+
+    Returns
+    -------
+    list of str
+        File names.
+    """
     data_dir = Path(data_dir)
     return [*(f"{p.stem}.png" for p in sorted(data_dir.glob("sensitivity_*.csv"))), "regime_map.png",
             "optimum_robustness.png"]
 
 
 def plot_all(data_dir: Path, fig_dir: Path) -> list[Path]:
-    """Every figure whose CSV exists in ``data_dir``."""
+    """Every figure whose CSV exists in ``data_dir``.
+
+    Parameters
+    ----------
+    data_dir : Path
+        The analysis CSV folder.
+    fig_dir : Path
+        The figure folder.
+
+    Returns
+    -------
+    list of Path
+        The figures written.
+    """
     data_dir, fig_dir = Path(data_dir), Path(fig_dir)
     out = [plot_sensitivity(p, fig_dir / f"{p.stem}.png") for p in sorted(data_dir.glob("sensitivity_*.csv"))]
     if (data_dir / "regime_map.csv").is_file():
