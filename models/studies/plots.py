@@ -60,13 +60,36 @@ def _f(row: Row, key: str) -> float:
 
 
 def pocket_key(row: Row) -> tuple[str, float | None, float | None]:
-    """("v", alpha, beta) or ("arc", None, None) of a row."""
+    """("v", alpha, beta) or ("arc", None, None) of a row.
+
+    Parameters
+    ----------
+    row : mapping
+        A study row.
+
+    Returns
+    -------
+    (str, float or None, float or None)
+        The pocket, wall angles / deg.
+    """
     if row.get("pocket") == "v":
         return ("v", _f(row, "alpha_deg"), _f(row, "beta_deg"))
     return (str(row.get("pocket", "")), None, None)
 
 
 def pocket_label(key: tuple[str, float | None, float | None]) -> str:
+    """The pocket as a legend shows it.
+
+    Parameters
+    ----------
+    key : (str, float or None, float or None)
+        ``("v", alpha_deg, beta_deg)`` or ``("arc", None, None)``.
+
+    Returns
+    -------
+    str
+        E.g. ``"V pocket α=40°, β=50°"`` or ``"arc pocket (ordinary)"``.
+    """
     if key[0] == "v":
         return f"V pocket α={key[1]:g}°, β={key[2]:g}°"
     if key[0] == "arc":
@@ -84,7 +107,18 @@ def _converged(row: Row) -> bool:
 
 def comparison_pockets(rows: Iterable[Row]) -> list[tuple[str, float | None, float | None]]:
     """Pockets compared in the V-vs-arc figures: the optimised V (40°, 50°) and the arc pocket when
-    present, else every pocket of the CSV."""
+    present, else every pocket of the CSV.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+
+    Returns
+    -------
+    list of (str, float or None, float or None)
+        The pocket keys.
+    """
     keys = sorted({pocket_key(r) for r in rows}, key=_pkey_order)
     chosen = [k for k in keys if k == OPTIMISED or k[0] == "arc"]
     return chosen or keys
@@ -95,7 +129,22 @@ def _pkey_order(k: tuple[str, float | None, float | None]) -> tuple[int, float, 
 
 
 def sweeps(rows: Sequence[Row], x: str, fixed: str) -> dict[tuple[Any, float], list[Row]]:
-    """Groups (pocket key, fixed value) -> rows sorted by ``x`` holding at least two distinct ``x``."""
+    """Groups (pocket key, fixed value) -> rows sorted by ``x`` holding at least two distinct ``x``.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    x : str
+        The swept column.
+    fixed : str
+        The column held fixed.
+
+    Returns
+    -------
+    dict of (tuple, float) to list of mapping
+        The groups.
+    """
     groups: dict[tuple[Any, float], list[Row]] = {}
     for r in rows:
         groups.setdefault((pocket_key(r), _f(r, fixed)), []).append(r)
@@ -144,7 +193,22 @@ def _op_title(x: str, fixed_value: float) -> str:
 
 # -- figures ---------------------------------------------------------------------------------------------
 def fig_power_components(rows: Sequence[Row], path: str | Path, x: str = "speed_rpm") -> Path | None:
-    """Power loss of each component (eqs. 14-18) vs speed (Fig. 9) or load (Fig. 10), V vs arc."""
+    """Power loss of each component (eqs. 14-18) vs speed (Fig. 9) or load (Fig. 10), V vs arc.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    x : str
+        Swept column, ``"speed_rpm"`` or ``"load_N"``.
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     fixed = "load_N" if x == "speed_rpm" else "speed_rpm"
     wanted = set(comparison_pockets(rows))
     groups = {k: g for k, g in sweeps(rows, x, fixed).items() if k[0] in wanted}
@@ -176,7 +240,24 @@ def fig_power_components(rows: Sequence[Row], path: str | Path, x: str = "speed_
 def fig_pocket_power_grid(rows: Sequence[Row], path: str | Path, x: str = "speed_rpm",
                           y: str = "pocket_power_W") -> Path | None:
     """Pocket power of every V pocket vs speed (Fig. 6) or load (Fig. 7): one panel per alpha, one curve
-    per beta; the arc pocket as a dashed reference in every panel."""
+    per beta; the arc pocket as a dashed reference in every panel.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    x : str
+        Swept column, ``"speed_rpm"`` or ``"load_N"``.
+    y : str
+        Column drawn (power / W).
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     fixed = "load_N" if x == "speed_rpm" else "speed_rpm"
     groups = sweeps(rows, x, fixed)
     v_groups = {k: g for k, g in groups.items() if k[0][0] == "v"}
@@ -216,7 +297,22 @@ def fig_pocket_power_grid(rows: Sequence[Row], path: str | Path, x: str = "speed
 
 
 def fig_cage_slip(rows: Sequence[Row], path: str | Path, x: str = "speed_rpm") -> Path | None:
-    """Cage slip 1 - omega_cage / omega_epicyclic vs speed, V vs arc (Fig. 12)."""
+    """Cage slip 1 - omega_cage / omega_epicyclic vs speed, V vs arc (Fig. 12).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    x : str
+        Swept column, ``"speed_rpm"`` or ``"load_N"``.
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     fixed = "load_N" if x == "speed_rpm" else "speed_rpm"
     wanted = set(comparison_pockets(rows))
     groups = {k: g for k, g in sweeps(rows, x, fixed).items() if k[0] in wanted}
@@ -243,7 +339,22 @@ def fig_wall_forces(rows: Sequence[Row], path: str | Path, max_panels: int = 6) 
     """Maximum normal force on pocket walls a-d over the stable window, V vs arc (Fig. 11).  Panels: the
     paper's operating points (12000 r/min 100 N, 24000 r/min 100 N, 24000 r/min 900 N) when present,
     else the first ``max_panels`` points common to the compared pockets.  The arc pocket has two walls,
-    stored as a (leading arc) and c (trailing arc)."""
+    stored as a (leading arc) and c (trailing arc).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    max_panels : int
+        Most panels when the paper's points are absent.
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     pockets = comparison_pockets(rows)
     by_point: dict[tuple[float, float], dict[Any, Row]] = {}
     for r in rows:
@@ -297,7 +408,22 @@ def _orthogonal_grid(rows: Sequence[Row]) -> tuple[list[float], list[float], dic
 def fig_orthogonal_surface(rows: Sequence[Row], path: str | Path,
                            responses: Sequence[str] = ("pocket_power_W", "total_power_W")) -> Path | None:
     """The orthogonal test as 3-D surfaces over (alpha, beta): pocket power (eq. 14) and total power
-    (eq. 18) (Fig. 8).  Markers at the 16 runs, hollow where not converged; the minimum is marked."""
+    (eq. 18) (Fig. 8).  Markers at the 16 runs, hollow where not converged; the minimum is marked.
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    responses : sequence of str
+        Columns drawn (power / W).
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     alphas, betas, cells = _orthogonal_grid(rows)
     if len(alphas) < 2 or len(betas) < 2:
         return None
@@ -341,7 +467,22 @@ def fig_orthogonal_surface(rows: Sequence[Row], path: str | Path,
 def fig_range_analysis(rows: Sequence[Row], path: str | Path,
                        responses: Sequence[str] = ("pocket_power_W", "total_power_W")) -> Path | None:
     """Range analysis of the orthogonal test (Tables 5, 6): k1..k4 of alpha and beta as bars, R in the
-    legend, the optimal (minimum) level outlined.  Failed runs are left out of the means (noted)."""
+    legend, the optimal (minimum) level outlined.  Failed runs are left out of the means (noted).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    path : str or Path
+        The figure file.
+    responses : sequence of str
+        Columns analysed (power / W).
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when the rows hold nothing to draw.
+    """
     v = [r for r in rows if r.get("pocket") == "v"]
     if len({_f(r, "alpha_deg") for r in v}) < 2 or len({_f(r, "beta_deg") for r in v}) < 2:
         return None
@@ -398,12 +539,38 @@ def fig_range_analysis(rows: Sequence[Row], path: str | Path,
 
 # -- driver ----------------------------------------------------------------------------------------------
 def load_study_csvs(out_dir: str | Path) -> dict[str, list[dict[str, Any]]]:
-    """{study name: rows} of every ``<out>/<study>.csv``."""
+    """{study name: rows} of every ``<out>/<study>.csv``.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        A study output folder.
+
+    Returns
+    -------
+    dict of str to list of dict
+        Rows per study.
+    """
     return {p.stem: read_csv(p) for p in sorted(Path(out_dir).glob("*.csv"))}
 
 
 def plot_study(study: str, rows: Sequence[Row], fig_dir: str | Path) -> list[Path]:
-    """Every figure the rows of one study support (see the module docstring)."""
+    """Every figure the rows of one study support (see the module docstring).
+
+    Parameters
+    ----------
+    study : str
+        Study name.
+    rows : sequence of mapping
+        Study rows (``read_csv``; powers / W, speed / (r/min), load / N, angles / deg).
+    fig_dir : str or Path
+        The figure folder.
+
+    Returns
+    -------
+    list of Path
+        The figures written.
+    """
     fig_dir = Path(fig_dir)
     fig_dir.mkdir(parents=True, exist_ok=True)
     made: list[Path | None] = []
@@ -425,7 +592,20 @@ def plot_study(study: str, rows: Sequence[Row], fig_dir: str | Path) -> list[Pat
 
 
 def plot_all(out_dir: str | Path, fig_dir: str | Path | None = None) -> list[Path]:
-    """Regenerate every figure from the CSVs in ``out_dir`` into ``fig_dir`` (default ``<out>/figures``)."""
+    """Regenerate every figure from the CSVs in ``out_dir`` into ``fig_dir`` (default ``<out>/figures``).
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        A study output folder.
+    fig_dir : str or Path, optional
+        The figure folder.
+
+    Returns
+    -------
+    list of Path
+        The figures written.
+    """
     fig_dir = Path(fig_dir) if fig_dir is not None else Path(out_dir) / "figures"
     made: list[Path] = []
     for study, rows in load_study_csvs(out_dir).items():
