@@ -818,7 +818,7 @@ def short_bearing_forces(eps, eps_dot, omega_eff, viscosity, radius, land_width,
     eps_dot : float or ndarray
         d eps / dt / (1/s).
     omega_eff : float or ndarray
-        W / (rad/s).
+        W = (omega_journal + omega_bush) / 2 - whirl rate / (rad/s).
     viscosity : float
         Dynamic viscosity eta / (Pa s).
     radius : float

@@ -268,6 +268,8 @@ def rebalanced_state(params: BearingParams, q: np.ndarray, v: np.ndarray, step: 
 
     Raises
     ------
+    OdeDivergenceError
+        If a burst diverges.
     RuntimeError
         If the settling run diverges.
     """
