@@ -25,8 +25,9 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 from vpocket_crb.models.engines.assembly import BearingItems, add_bearing, rk44_settings
+from vpocket_crb.models.params.checks import check_run_range
 from vpocket_crb.models.params.derived import derive
-from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.start.initial_state import quasi_static_state
 
 
@@ -121,7 +122,11 @@ def main(argv: list[str] | None = None) -> int:
                         ("--t-end", a.t_end)):
         if not (math.isfinite(value) and value > 0):
             ap.error(f"{name} must be a positive number, got {value!r}")
-    params = BearingParams().replace(operating__inner_speed_rpm=a.speed, operating__radial_load=a.load)
+    try:
+        params = BearingParams().replace(operating__inner_speed_rpm=a.speed, operating__radial_load=a.load)
+        check_run_range(params)  # the case command's admissibility and run range
+    except ParameterError as exc:
+        ap.error(str(exc))
     out = run(build(params, a.stiffness), a.t_end)
     late = out["t"] >= 0.5 * a.t_end
     print(f"disk deflection relative to the ring over the second half of the run: mean "

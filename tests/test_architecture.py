@@ -30,7 +30,6 @@ LAYERS = (
     "vpocket_crb.models.studies",
     "vpocket_crb.models.thermal",
     "vpocket_crb.models.uncertainty",
-    "vpocket_crb.models.api",
     "vpocket_crb.benchmarks",
     "vpocket_crb.commands",
     "vpocket_crb.cli",

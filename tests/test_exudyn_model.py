@@ -224,3 +224,17 @@ def test_paper_power_integrals_match_the_sampled_formulas():
         acc = arr["acc"][-1, col] - arr["acc"][0, col]
         # RK4-stage accumulation against the trapezoidal rule over 2 us samples: measured <= 6.9e-4
         assert acc == pytest.approx(integral, rel=1e-3, abs=1e-9), name
+
+
+def test_kernel_compile_in_a_second_process_only_when_it_can_help(monkeypatch):
+    """With the kernels in numba's cache (built above or loaded), nothing is started; neither when the
+    cache cannot be written (a second process's work would not reach the case)."""
+    from vpocket_crb.models.engines import exudyn_model as em
+
+    ExudynBearing(BearingParams().replace(geometry__n_rollers=6), sensors=False)  # compiles or loads them
+    if em.cache_writable():
+        assert em.kernels_cached()
+    assert em.start_kernel_compile() is None
+    monkeypatch.setattr(em, "kernels_cached", lambda: False)
+    monkeypatch.setattr(em, "cache_writable", lambda: False)
+    assert em.start_kernel_compile() is None

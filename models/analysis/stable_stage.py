@@ -256,9 +256,9 @@ def window_mean(y: np.ndarray, min_effective: float = MIN_EFFECTIVE) -> WindowMe
     """Mean, drift-covering standard error and trend test of the observations y (evenly spaced).
 
     A least-squares line through y gives the drift across the window, D = b L (b the slope, L the
-    window length), and its standard error sqrt(``SLOPE_VARIANCE_FACTOR``) s, with s the standard
-    error of the mean of a stationary series (:func:`guarded_se` of y and of the line's residuals,
-    whichever is larger); ``z_trend`` = D / (sqrt(12) s).  The mean of a window whose level moves
+    window length), and its standard error sqrt(``SLOPE_VARIANCE_FACTOR``) s_res, with s_res the
+    standard error of the mean (:func:`guarded_se`) of the line's residuals; ``z_trend`` = D / (sqrt(12)
+    s_res).  The mean's error s is the larger of ``guarded_se`` of y and s_res.  The mean of a window whose level moves
     linearly lies D / 2 from its level at the window's end; the square of that offset is estimated
     without bias by (D / 2)^2 - 3 s^2 (the fitted drift's own scatter removed, positive part) and
     added to the variance: ``se = sqrt(s^2 + max(0, D^2 / 4 - 3 s^2))``.  On a stationary series
@@ -414,7 +414,7 @@ def analyse(t: np.ndarray, acc: np.ndarray, theta_c: np.ndarray, tol: float = 0.
             min_window: float = MIN_WINDOW, min_effective: float = MIN_EFFECTIVE,
             min_start: float = 0.0, continuation: float = CONTINUATION) -> StableStats:
     """Stable stage of a run from its sample times t (s), energy accumulators acc (J, columns as
-    contact_callbacks.bearing_forces.ACC_NAMES) and cage angle theta_c (rad).
+    contact_callbacks.kernel_layout.ACC_NAMES) and cage angle theta_c (rad).
 
     The window starts at the later of the MSER-5 truncation points of the total dissipated
     power and the cage speed, and not before ``min_start`` (s), and ends at the last sample.

@@ -17,10 +17,12 @@ explicit form of the velocity constraint that Exudyn's explicit solvers would dr
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import exudyn as exu
 import exudyn.itemInterface as eii
@@ -58,6 +60,24 @@ def kernels_cached() -> bool:
         return True
 
 
+def cache_writable() -> bool:
+    """True when numba can write this engine's kernels into its on-disk cache (a second process's compiled
+    kernels then reach the case); False, too, where numba's cache interface cannot be read.
+
+    Returns
+    -------
+    bool
+        Whether the cache folder (or the nearest existing parent it would be created in) is writable.
+    """
+    try:
+        folder = Path(bf.callback_forces._cache._cache_path)
+    except AttributeError:
+        return False
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    return os.access(folder, os.W_OK)
+
+
 def compile_kernels() -> None:
     """Compile this engine's kernels into numba's on-disk cache (or load them from it): builds the
     default bearing, whose construction calls both compiled forms once."""
@@ -76,8 +96,8 @@ def start_kernel_compile() -> subprocess.Popen | None:
     subprocess.Popen or None
         The compiling process (wait for it before building a model), or None.
     """
-    if kernels_cached():
-        return None
+    if kernels_cached() or not cache_writable():
+        return None  # nothing to compile, or a cache it could not write (each process compiles in memory)
     return subprocess.Popen([sys.executable, "-c", f"import {__name__} as m; m.compile_kernels()"],
                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 

@@ -70,7 +70,7 @@ DEFAULT_POCKETS: tuple[PocketSpec, ...] = (OPTIMISED_V, ARC)
 V_GRID_POCKETS: tuple[PocketSpec, ...] = tuple(("v", a, b) for a, b in l16_design())
 
 COMPONENTS = ("pocket", "raceway_inner", "raceway_outer", "churning", "cage_guide")
-# the first columns of arrays["acc"] (contact_callbacks.bearing_forces.ACC_NAMES; then the eqs. 14-17 integrals)
+# the first columns of arrays["acc"] (contact_callbacks.kernel_layout.ACC_NAMES; then the eqs. 14-17 integrals)
 ACC_COLUMNS = ("drive",) + COMPONENTS
 
 #: Columns of a result row, in CSV order.
