@@ -27,6 +27,36 @@ def given(a: argparse.Namespace, targets: Mapping[str, str]) -> dict[str, Any]:
     return {target: getattr(a, option) for option, target in targets.items() if getattr(a, option) is not None}
 
 
+#: Set this environment variable to see the traceback of an unexpected failure instead of its message.
+TRACEBACK_ENV = "VPOCKET_CRB_TRACEBACK"
+
+
+def traceback_wanted() -> bool:
+    """True when the user asked for tracebacks (``VPOCKET_CRB_TRACEBACK`` set): re-raise, do not report."""
+    import os
+
+    return bool(os.environ.get(TRACEBACK_ENV))
+
+
+def unexpected_failure(name: str, what: str, exc: BaseException,
+                       suffix: str = f" (set {TRACEBACK_ENV}=1 for details)") -> int:
+    """Report a failure no input check foresaw as one line on stderr, never a traceback; return exit code 1.
+
+    Parameters
+    ----------
+    name : str
+        The subcommand's name as :func:`prog` gives it.
+    what : str
+        What failed (e.g. ``"the benchmark failed"``).
+    exc : BaseException
+        The exception, named with its type.
+    suffix : str
+        Appended to the message (the hint on tracebacks by default).
+    """
+    print(f"{name}: {what}: {type(exc).__name__}: {exc}{suffix}", file=sys.stderr)
+    return 1
+
+
 def report_status(summary: dict, out: Path, name: str = "case") -> int:
     """Print the summary's warnings on stderr (as subcommand ``name``) and return the exit code of its
     ``status``: 0 for a good result, 3 for one that is not."""

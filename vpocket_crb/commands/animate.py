@@ -33,14 +33,13 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
-import os
 import sys
 from pathlib import Path
 
 import matplotlib.animation as manimation
 from matplotlib.backend_bases import FigureCanvasBase
 
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import prog, traceback_wanted, unexpected_failure
 from vpocket_crb.models.errors import ParameterError
 from vpocket_crb.models.output.safe_io import OutputPathError, check_output_file, output_lock
 from vpocket_crb.models.plotting.animation import load_run, render, window_indices
@@ -137,10 +136,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: drawing failed: {type(exc).__name__}: {exc}; nothing was written", file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "drawing failed", exc, suffix="; nothing was written")
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
     return 0

@@ -37,12 +37,11 @@ Writes DIR/benchmark.json and prints a table.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
 from vpocket_crb.benchmarks import suite
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import prog, traceback_wanted, unexpected_failure
 from vpocket_crb.models.output.safe_io import LOCK_NAME
 from vpocket_crb.models.params.parameters import ParameterError
 from vpocket_crb.models.run.case import DEFAULT_STEP
@@ -79,11 +78,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: the benchmark failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
-              "details)", file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "the benchmark failed", exc)
 
 
 #: Most steps per round accepted (a round of the default model at 10 million steps takes hours).

@@ -25,11 +25,10 @@ files); an earlier output is replaced in one rename, and never by a failed run.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands import given, prog, report_status
+from vpocket_crb.commands import given, prog, report_status, traceback_wanted, unexpected_failure
 from vpocket_crb.commands.case_thermal import add_thermal_arguments, run_thermal, thermal_inputs, thermal_option_keys
 from vpocket_crb.models.params import defaults
 from vpocket_crb.models.params.parameters import POCKET_SHAPES, BearingParams, ParameterError, load_toml
@@ -230,9 +229,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{chr(10) if bar else ''}{PROG}: interrupted ({exc}); nothing was written", file=sys.stderr)
         return exc.exit_code
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        return _fail(f"the run failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for details)", 1)
+        return unexpected_failure(PROG, "the run failed", exc)
 
 
 def _main(argv: list[str] | None) -> int:

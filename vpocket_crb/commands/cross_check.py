@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import prog, traceback_wanted, unexpected_failure
 from vpocket_crb.contact_callbacks.kernel_layout import ACC_NAMES, R_FN_IN, R_FN_OUT, R_FN_WALL, R_FT_WALL, R_U_WALL
 from vpocket_crb.models.engines.ode_model import OdeBearing
 from vpocket_crb.models.output.safe_io import atomic_write_text, strict_json
@@ -195,7 +195,6 @@ def check_inputs(args: argparse.Namespace) -> tuple[BearingParams, Path]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; 0 both engines ran, 1 a run diverged or failed, 2 bad input (nothing written)."""
-    import os
 
     args = _parser().parse_args(argv)  # argparse exits with 2 on malformed options
     try:
@@ -204,11 +203,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: the cross-check failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for "
-              "details)", file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "the cross-check failed", exc)
 
 
 def _main(args: argparse.Namespace) -> int:

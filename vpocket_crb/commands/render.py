@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import prog, traceback_wanted, unexpected_failure
 from vpocket_crb.models.params.parameters import POCKET_SHAPES
 
 PROG = prog("render")
@@ -100,10 +100,9 @@ def main(argv: list[str] | None = None) -> int:
     except ParameterError as exc:  # the folder in use by another render
         return fail(str(exc))
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: rendering failed: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "rendering failed", exc, suffix="")
     for f in written:
         print(f)
     return 0

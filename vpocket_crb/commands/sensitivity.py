@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from vpocket_crb.commands import prog
+from vpocket_crb.commands import prog, traceback_wanted, unexpected_failure
 from vpocket_crb.models.output.safe_io import check_output_folder
 from vpocket_crb.models.params.defaults import STUDY_ENGINE
 from vpocket_crb.models.params.parameters import ParameterError
@@ -59,7 +59,6 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 some case failed, 2 bad input)."""
-    import os
 
     a = parse(argv)
     try:
@@ -68,11 +67,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for details)",
-              file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "failed", exc)
 
 
 def _check_figures(up: Any, data_dir: str | Path, fig_dir: str | Path) -> None:

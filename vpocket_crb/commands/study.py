@@ -32,7 +32,7 @@ import math
 import sys
 from pathlib import Path
 
-from vpocket_crb.commands import given, prog
+from vpocket_crb.commands import given, prog, traceback_wanted, unexpected_failure
 from vpocket_crb.models.params.parameters import ParameterError
 from vpocket_crb.models.run import interrupt
 from vpocket_crb.models.studies import study as st
@@ -132,13 +132,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: interrupted ({exc}); finished cases are kept, a rerun resumes", file=sys.stderr)
         return exc.exit_code
     except Exception as exc:  # noqa: BLE001 - a message, never a traceback (VPOCKET_CRB_TRACEBACK=1 shows it)
-        import os
-
-        if os.environ.get("VPOCKET_CRB_TRACEBACK"):
+        if traceback_wanted():
             raise
-        print(f"{PROG}: the study failed: {type(exc).__name__}: {exc} (set VPOCKET_CRB_TRACEBACK=1 for details)",
-              file=sys.stderr)
-        return 1
+        return unexpected_failure(PROG, "the study failed", exc)
 
 
 def _plot_command(out: Path) -> int:
