@@ -17,6 +17,8 @@ import json
 import sys
 from pathlib import Path
 
+from vpocket_crb.models.output.safe_io import atomic_write_text
+
 ROOT = Path(__file__).resolve().parents[1]
 FOLDERS = {"contact_callbacks": "contact_callbacks", "models": "models", "benchmarks": "benchmarks",
            "vpocket_crb": "vpocket_crb"}
@@ -147,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
                   "scripts/architecture_figure.py", file=sys.stderr)
         return 0 if ok else 1
     draw(graph, level, FIGURE)
-    RECORD.write_text(text, encoding="utf-8")
+    atomic_write_text(RECORD, text)
     print(f"written {FIGURE.relative_to(ROOT)} and {RECORD.relative_to(ROOT)}")
     return 0
 

@@ -20,6 +20,7 @@ import os
 import platform
 import re
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -91,7 +92,12 @@ def main(argv: list[str] | None = None) -> int:
         if a.out.exists():
             ap.error(f"--out {a.out} exists: give a new folder")
         a.out.mkdir(parents=True)
-        result = measure(a.out, a.warm_runs)
+        try:
+            result = measure(a.out, a.warm_runs)
+        except (RuntimeError, OSError) as exc:
+            shutil.rmtree(a.out)  # the folder this run created, with its partial runs: nothing half-written
+            print(f"first_run.py: error: {exc}", file=sys.stderr)
+            return 1
         atomic_write_text(a.out / "first_run.json", json.dumps(result, indent=2) + "\n")
         print(f"first run {result['first']['wall_s']:.1f} s wall ({result['first']['cpu_s']:.1f} s CPU), "
               f"warm {result['warm_best_wall_s']:.1f} s; written {a.out / 'first_run.json'}")
