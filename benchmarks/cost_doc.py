@@ -128,10 +128,40 @@ def render_bench_values(doc: str, after: dict) -> str:
     return re.sub(r"<!-- bench:([a-z_]+) -->.*?<!-- /bench -->", rep, doc, flags=re.S)
 
 
-def render_cost_doc(doc: str, before: dict, after: dict) -> str:
-    """docs/model.md with §10.4's table and quoted values rendered from the two benchmark files."""
-    head, rest = doc.split("<!-- cost-table begin -->\n", 1)
-    _, tail = rest.split("<!-- cost-table end -->", 1)
-    doc = head + "<!-- cost-table begin -->\n" + cost_table(before, after) + "<!-- cost-table end -->" + tail
+def parts_table(result: dict) -> str:
+    """The table of docs/model.md §10.4 from a ``kernel_parts.json`` (``vpocket_crb.benchmarks.kernel_parts``):
+    CPU us per evaluation of the ODE twin's right-hand side and each part's share, V and arc pocket."""
+    from vpocket_crb.benchmarks.kernel_parts import PARTS, TOP_PARTS
+
+    v, arc = result["pockets"]["v"], result["pockets"]["arc"]
+    lines = ["| part of an evaluation | V 40/50: µs | share | arc: µs | share |", "|---|---|---|---|---|",
+             f"| whole evaluation | {v['us_per_evaluation']['evaluation']:.2f} | 1 | "
+             f"{arc['us_per_evaluation']['evaluation']:.2f} | 1 |"]
+    def cells(r: dict, name: str) -> str:
+        if name not in r["us_per_evaluation"]:
+            return "not run | —"
+        return f"{r['us_per_evaluation'][name]:.2f} | {r['share'][name]:.2f}"
+    for name, what in PARTS.items():
+        lines.append(f"| {what} | {cells(v, name)} | {cells(arc, name)} |")
+
+    def total(r: dict) -> str:
+        us = r["us_per_evaluation"]
+        s = sum(us[k] for k in TOP_PARTS if k in us)
+        return f"{s:.2f} | {s / us['evaluation']:.2f}"
+    lines.append(f"| sum of the top-level parts (A, B, C, guide land, accelerations), timed apart | {total(v)} | "
+                 f"{total(arc)} |")
+    return "\n".join(lines)
+
+
+def _fill(doc: str, mark: str, block: str) -> str:
+    head, rest = doc.split(f"<!-- {mark} begin -->\n", 1)
+    _, tail = rest.split(f"<!-- {mark} end -->", 1)
+    return head + f"<!-- {mark} begin -->\n" + block + f"<!-- {mark} end -->" + tail
+
+
+def render_cost_doc(doc: str, before: dict, after: dict, parts: dict) -> str:
+    """docs/model.md with §10.4's tables and quoted values rendered from the two benchmark files and the
+    kernel's parts (``kernel_parts.json``)."""
+    doc = _fill(_fill(doc, "cost-table", cost_table(before, after)), "kernel-parts", parts_table(parts) + "\n")
     return render_bench_values(doc, after)
 

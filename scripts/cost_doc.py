@@ -4,6 +4,7 @@ README.md quotes from the committed benchmark files.
 
     python scripts/benchmark.py --out out/benchmark
     cp out/benchmark/benchmark.json docs/data/benchmark.json   # the earlier one to benchmark_before.json
+    python scripts/benchmark.py --kernel-parts --out out/kernel_parts  # kernel_parts.json likewise
     python scripts/cost_doc.py            # rewrite the section
     python scripts/cost_doc.py --check    # exit 1 if a page is not what the files give
 """
@@ -25,14 +26,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--readme", type=Path, default=Path("README.md"))
     ap.add_argument("--check", action="store_true", help="exit 1 if a page is not current")
     a = ap.parse_args(argv)
-    files = [a.data / "benchmark_before.json", a.data / "benchmark.json", a.page, a.readme]
+    files = [a.data / "benchmark_before.json", a.data / "benchmark.json", a.data / "kernel_parts.json", a.page,
+             a.readme]
     missing = [str(f) for f in files if not f.is_file()]
     if missing:
         print(f"cost_doc.py: error: missing {', '.join(missing)}", file=sys.stderr)
         return 2
-    before, after = (json.loads(f.read_text(encoding="utf-8")) for f in files[:2])
+    before, after, parts = (json.loads(f.read_text(encoding="utf-8")) for f in files[:3])
     page, readme = (p.read_text(encoding="utf-8") for p in (a.page, a.readme))
-    return update_generated_pages({a.page: render_cost_doc(page, before, after),
+    return update_generated_pages({a.page: render_cost_doc(page, before, after, parts),
                                    a.readme: render_bench_values(readme, after)}, a.check, "scripts/cost_doc.py")
 
 

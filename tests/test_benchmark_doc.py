@@ -13,10 +13,13 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_cost_table_in_the_docs_matches_the_benchmark_files():
     before = json.loads((ROOT / "docs" / "data" / "benchmark_before.json").read_text())
     after = json.loads((ROOT / "docs" / "data" / "benchmark.json").read_text())
+    parts = json.loads((ROOT / "docs" / "data" / "kernel_parts.json").read_text())
     doc = (ROOT / "docs" / "model.md").read_text()
     block = doc.split("<!-- cost-table begin -->\n", 1)[1].split("<!-- cost-table end -->", 1)[0]
     assert block == cost_doc.cost_table(before, after)
-    assert doc == cost_doc.render_cost_doc(doc, before, after)  # the quoted figures too (scripts/cost_doc.py)
+    block = doc.split("<!-- kernel-parts begin -->\n", 1)[1].split("<!-- kernel-parts end -->", 1)[0]
+    assert block == cost_doc.parts_table(parts) + "\n"
+    assert doc == cost_doc.render_cost_doc(doc, before, after, parts)  # the quoted figures too (scripts/cost_doc.py)
     readme = (ROOT / "README.md").read_text()
     assert "<!-- bench:default_window_ms -->" in readme  # the default case's own times: docs/data/first_run.json
     assert readme == cost_doc.render_bench_values(readme, after)
@@ -109,3 +112,34 @@ def test_study_split_adds_the_case_files_by_part_and_shape(tmp_path):
     start_share = 7.5 / 17.75
     assert cost_doc.cost_values(after)["study_perfect_hint_s"] == f"{100.0 * (1 - search * start_share):.0f}"
     assert cost_doc.cost_values(after)["start_settle_share"] == f"{100 * 0.3 / 0.66:.0f} %"
+
+
+def test_the_kernel_parts_add_up_to_an_evaluation():
+    """docs/data/kernel_parts.json: the parts of an evaluation, each timed in a loop of its own, add up to about
+    the whole evaluation timed in the same run: not below 0.9 of it (the rest, the zeroing, the external loads
+    and the powers' store, is small), and not above 1.4 (timed apart a part loses the overlap with its
+    neighbours that the processor finds in a whole evaluation; measured 1.2-1.25 for the V pocket in repeated
+    runs); the sub-parts of loop A lie within it; the arc pocket runs no loop B (it has no flat wall); and at the
+    default case every roller presses on the outer raceway (its centrifugal force) and few on the inner (the
+    load zone of 100 N)."""
+    from vpocket_crb.benchmarks.kernel_parts import TOP_PARTS
+
+    result = json.loads((ROOT / "docs" / "data" / "kernel_parts.json").read_text())
+    for pocket, r in result["pockets"].items():
+        us = r["us_per_evaluation"]
+        assert 0.9 < sum(us[k] for k in TOP_PARTS if k in us) / us["evaluation"] < 1.4, pocket
+        assert us["raceways_states"] + us["raceways_laws_library"] < us["raceways"]
+        assert r["share"]["raceways"] == pytest.approx(us["raceways"] / us["evaluation"], rel=1e-12)
+        assert r["loaded_contacts"]["outer"] == r["rollers"] == 26
+        assert 0 < r["loaded_contacts"]["inner"] < 13
+    assert "flat_walls_open" in result["pockets"]["v"]["us_per_evaluation"]
+    assert "flat_walls_open" not in result["pockets"]["arc"]["us_per_evaluation"]
+
+
+def test_kernel_parts_runs_on_a_short_round():
+    """The measurement itself, on a few evaluations: every part of the V pocket timed, positive."""
+    from vpocket_crb.benchmarks.kernel_parts import PARTS, kernel_parts
+
+    r = kernel_parts("v", evaluations=20, rounds=1)
+    assert set(r["us_per_evaluation"]) == set(PARTS) | {"evaluation"}
+    assert all(v > 0.0 for v in r["us_per_evaluation"].values())

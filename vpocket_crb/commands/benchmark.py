@@ -6,6 +6,7 @@ full paper study (measured in the non-quick mode, estimated from per-case costs 
     vpocket-crb benchmark --out out/benchmark            # per-step rounds, default case, full study
     vpocket-crb benchmark --out out/benchmark --no-study # the same without the study run
     vpocket-crb benchmark --out out/benchmark --quick    # fewer, shorter rounds; no study run
+    vpocket-crb benchmark --kernel-parts --out out/kernel_parts   # only the parts of an ODE evaluation
 
 Per-step costs are measured in alternating rounds in this one process (the machines are
 noisy: ratios from one run, best round of each), on the default bearing (26 rollers,
@@ -32,6 +33,9 @@ each case once), the default case's balanced-start simulated time at the ODE's c
 case's own measured window at the cost of the engine its row names, per pocket shape, divided by
 two workers.
 Writes DIR/benchmark.json and prints a table.
+With --kernel-parts only the cost of each part of one evaluation of the ODE twin's right-hand side,
+V and arc pocket, each part compiled into a loop of its own (benchmarks/kernel_parts.py; --steps
+evaluations per round, best of --rounds [5]): DIR/kernel_parts.json and its table.
 """
 
 from __future__ import annotations
@@ -57,6 +61,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--steps", type=int, help="steps per round [20000, quick 5000]")
     ap.add_argument("--rounds", type=int, help="rounds of each variant [3, quick 2]")
     ap.add_argument("--step", type=float, default=DEFAULT_STEP)
+    ap.add_argument("--kernel-parts", action="store_true",
+                    help="only time the parts of an ODE evaluation (kernel_parts.json)")
     a = ap.parse_args(argv)
     try:
         n, rounds, out = check_inputs(a)
@@ -96,7 +102,7 @@ def check_inputs(a: argparse.Namespace) -> tuple[int, int, Path]:
     from vpocket_crb.models.params.checks import check_run_options
 
     n = a.steps if a.steps is not None else (5000 if a.quick else 20000)
-    rounds = a.rounds if a.rounds is not None else (2 if a.quick else 3)
+    rounds = a.rounds if a.rounds is not None else (2 if a.quick else 5 if a.kernel_parts else 3)
     if not 100 <= n <= MAX_STEPS_PER_ROUND:
         raise ParameterError(f"--steps {n}: steps per round must lie in [100, {MAX_STEPS_PER_ROUND}]")
     if not 1 <= rounds <= MAX_ROUNDS:
@@ -104,12 +110,18 @@ def check_inputs(a: argparse.Namespace) -> tuple[int, int, Path]:
     check_run_options({"step": a.step, "t_end": 200 * a.step, "record_period": a.step, "start": "epicyclic",
                        "allow_coarse_step": True}, {"step": "--step", "t_end": "--step", "record_period": "--step"})
     out = check_output_folder(a.out, option="--out", kind="benchmark", replace=False)
-    check_own_files(out, ["benchmark.json"])
+    check_own_files(out, ["kernel_parts.json" if a.kernel_parts else "benchmark.json"])
     return n, rounds, out
 
 
 def _run(a: argparse.Namespace, n: int, rounds: int) -> int:
     """The benchmark into the checked, locked folder ``a.out``; its table on stdout."""
+    if a.kernel_parts:
+        from vpocket_crb.benchmarks import cost_doc, kernel_parts
+
+        print(cost_doc.parts_table(kernel_parts.run(a.out / "kernel_parts.json", n, rounds)))
+        print(f"written {a.out / 'kernel_parts.json'}")
+        return 0
     result = suite.run_benchmark(a.out, a.step, n, rounds, quick=a.quick, no_study=a.no_study)
     print(suite.report(result, a.out))
     return 0
