@@ -209,23 +209,29 @@ BANDS = {"100": "band_thermal_eyring_24000rpm_100N.json", "900": "band_thermal_e
 BAND_NODES = ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing")
 
 
-def band_block(bands: dict[str, dict[str, Any]]) -> list[str]:
+def band_block(bands: dict[str, dict[str, Any]], rows: list[dict[str, str]]) -> list[str]:
     """Temperatures of the coupled case with their band (``vpocket-crb band --thermal`` with the rheological
-    law's specification): nominal and p05-p50-p95 per node, and the total power's."""
+    law's specification): nominal with its statistical error and p05-p50-p95 per node, and the total power's.
+    The nominal case is the study's 1 L/min row of the band's load (a test checks it); a temperature's error
+    is that row's (the band files predate it), the power's the band's own."""
     if not bands:
         return []
     out = ["", "| 1 L/min, 24 000 r/min | " + " | ".join(f"{w} N: nominal | {w} N: p05 – p50 – p95"
                                                     for w in bands) + " |",
            "|---|" + "---|---|" * len(bands)]
+    study = {w: next(r for r in rows if float(r["load_N"]) == float(w) and float(r["oil_flow_l_min"]) == FIRST_FLOW)
+             for w in bands}
 
-    def cell(b: dict[str, Any], key: str, fmt: str) -> str:
+    def cell(b: dict[str, Any], key: str, fmt: str, se: float, se_fmt: str) -> str:
         o = b["outputs"][key]
-        return f"{o['nominal']:{fmt}} | {o['p05']:{fmt}} – {o['p50']:{fmt}} – {o['p95']:{fmt}}"
+        return f"{o['nominal']:{fmt}} ± {se:{se_fmt}} | {o['p05']:{fmt}} – {o['p50']:{fmt}} – {o['p95']:{fmt}}"
     for node in BAND_NODES:
-        out.append(f"| {node.replace('_', ' ')} / °C | " + " | ".join(cell(b, f"temperatures_C.{node}", ".1f")
-                                                                  for b in bands.values()) + " |")
-    out.append("| total dissipated / W | " + " | ".join(cell(b, "dissipated_power_W.total", ".0f")
-                                                      for b in bands.values()) + " |")
+        out.append(f"| {node.replace('_', ' ')} / °C | " + " | ".join(
+            cell(b, f"temperatures_C.{node}", ".1f", float(study[w][f"T_{node}_se_K"]), ".2f")
+            for w, b in bands.items()) + " |")
+    out.append("| total dissipated / W | " + " | ".join(
+        cell(b, "dissipated_power_W.total", ".0f", b["outputs"]["dissipated_power_W.total"]["se"], ".0f")
+        for b in bands.values()) + " |")
     out.append("| samples used (of run), seed | " + " | ".join(
         f"| {b['cases']['used']} of {b['cases']['samples']}, seed {b['design']['seed']}" for b in bands.values())
         + " |")
@@ -276,7 +282,7 @@ def page_block(rows: list[dict[str, str]], summary: dict[str, Any],
             "|---|---|"]
     for w, e in summary["flow_at_limit"].items():
         out.append(f"| {w} | {_fmt_flow(e)} |")
-    out += band_block(bands or {})
+    out += band_block(bands or {}, rows)
     return "\n".join(out)
 
 

@@ -141,5 +141,23 @@ def test_kernel_parts_runs_on_a_short_round():
     from vpocket_crb.benchmarks.kernel_parts import PARTS, kernel_parts
 
     r = kernel_parts("v", evaluations=20, rounds=1)
-    assert set(r["us_per_evaluation"]) == set(PARTS) | {"evaluation"}
-    assert all(v > 0.0 for v in r["us_per_evaluation"].values())
+    us = r["us_per_evaluation"]
+    assert set(us) == set(PARTS) | {"evaluation"}
+    assert all(v > 0.0 for v in us.values())
+    assert all(r["share"][k] == us[k] / us["evaluation"] for k in PARTS)
+
+
+def test_the_best_round_is_kept():
+    """``_best_us`` keeps the cheapest round: a loop that burns 6, 2 and 4 ms of CPU time in its three rounds
+    (after the compile call) gives 2 ms per call, within the clock's granularity."""
+    import time
+
+    from vpocket_crb.benchmarks.kernel_parts import _best_us
+
+    costs = iter([0.0, 6e-3, 2e-3, 4e-3])
+
+    def burn(n):
+        c0, dt = time.process_time(), next(costs)
+        while time.process_time() - c0 < dt:
+            pass
+    assert _best_us(burn, (), evaluations=1, rounds=3) == pytest.approx(2e3, rel=0.25)
