@@ -4,6 +4,7 @@
     python scripts/run_thermal_study.py --sweep speed            # one sweep (resumable)
     python scripts/run_thermal_study.py --sweep all              # speed, load and oil flow
     python scripts/run_thermal_study.py --plot-only              # redraw the figures from the CSV
+    python scripts/run_thermal_study.py --page [--check]         # docs/thermal.md §7.2's tables from the data
     python scripts/run_thermal_study.py --record-case out/thermal  # keep a --thermal case's results for the docs
     python scripts/run_thermal_study.py --record-case out/thermal --convection-constants  # and the constants' table
 
@@ -19,13 +20,36 @@ from pathlib import Path
 
 from vpocket_crb.models.params.parameters import BearingParams, ParameterError
 from vpocket_crb.models.thermal.study import (
+    band_table,
     markdown_table,
+    read_bands,
     read_rows,
     record_case,
     run_study,
     study_figures,
     write_convection_constant_csv,
 )
+
+PAGE = Path(__file__).resolve().parents[1] / "docs" / "thermal.md"
+MARKS = ("thermal_study", "thermal_study_bands")
+
+
+def update_page(csv_path: Path, check: bool) -> int:
+    """Rewrite (or with ``check`` compare) the two generated tables of docs/thermal.md §7.2: the study's rows
+    and the bands of the rows that have one (``<csv folder>/band_thermal_*.json``)."""
+    from vpocket_crb.models.output.safe_io import update_generated_pages
+
+    rows = read_rows(csv_path)
+    text = PAGE.read_text(encoding="utf-8")
+    blocks = {MARKS[0]: markdown_table(rows), MARKS[1]: band_table(rows, read_bands(rows, csv_path.parent))}
+    for mark, block in blocks.items():
+        start, end = f"<!-- table:{mark} -->\n", f"\n<!-- /table:{mark} -->"
+        if start not in text or end not in text:
+            print(f"run_thermal_study.py: error: {PAGE} has no {start.strip()} block", file=sys.stderr)
+            return 2
+        i, j = text.index(start) + len(start), text.index(end)
+        text = text[:i] + block + text[j:]
+    return update_generated_pages({PAGE: text}, check, "scripts/run_thermal_study.py --page")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -37,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--step", type=float, default=2.0e-6, help="RK4 step / s [2e-6]")
     ap.add_argument("--t-end", type=float, help="simulated time per iteration / s (default: until converged)")
     ap.add_argument("--plot-only", action="store_true", help="only redraw the figures from --csv")
+    ap.add_argument("--page", action="store_true",
+                    help="only rewrite docs/thermal.md §7.2's tables from --csv and the bands beside it")
+    ap.add_argument("--check", action="store_true", help="with --page: only compare, exit 1 if out of date")
     ap.add_argument("--record-case", type=Path, metavar="RUN_FOLDER",
                     help="copy the thermal keys of RUN_FOLDER/summary.json to docs/data/NAME.json and its "
                          "two thermal figures (if drawn) to --figures, then stop")
@@ -45,6 +72,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="with --record-case: also write docs/data/<NAME>_convection_constant.csv, the network's "
                          "temperatures at the case's operating state for each quoted convection constant")
     a = ap.parse_args(argv)
+    if a.check and not a.page:
+        ap.error("--check goes with --page")
+    if a.page:
+        if not read_rows(a.csv):
+            print(f"run_thermal_study.py: error: no rows in {a.csv}", file=sys.stderr)
+            return 2
+        return update_page(a.csv, a.check)
     if a.record_case is not None:
         summary = a.record_case / "summary.json"
         if not (summary.is_file() and '"temperatures_C"' in summary.read_text()):

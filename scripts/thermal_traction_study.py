@@ -205,36 +205,43 @@ def _fmt_flow(entry: dict[str, Any]) -> str:
     return f"more than {entry['at_least_l_min']:g}"
 
 
-BANDS = {"100": "band_thermal_eyring_24000rpm_100N.json", "900": "band_thermal_eyring_24000rpm_900N.json"}
 BAND_NODES = ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing")
 
 
+def band_name(load: float, flow: float) -> str:
+    """The file under docs/data of the band of the study's row at ``load`` / N and ``flow`` / (L/min):
+    ``band_thermal_eyring_24000rpm_<load>N[_<flow>Lmin].json`` (1 L/min without the flow)."""
+    tail = "" if flow == FIRST_FLOW else f"_{flow:g}Lmin"
+    return f"band_thermal_eyring_{SPEED_RPM:.0f}rpm_{load:.0f}N{tail}.json"
+
+
 def band_block(bands: dict[str, dict[str, Any]], rows: list[dict[str, str]]) -> list[str]:
-    """Temperatures of the coupled case with their band (``vpocket-crb band --thermal`` with the rheological
-    law's specification): nominal with its statistical error and p05-p50-p95 per node, and the total power's.
-    The nominal case is the study's 1 L/min row of the band's load (a test checks it); a temperature's error
-    is that row's (the band files predate it), the power's the band's own."""
+    """The temperatures and the power of every study row with their band (``vpocket-crb band --thermal`` with
+    the rheological law's specification; ``bands`` by :func:`band_name`): per cell the nominal with its
+    statistical error and, in brackets, p05 - p50 - p95; a row without a band is listed as not run.  The
+    nominal case is the row itself run again (a test checks it); a temperature's error is the row's (the
+    earliest band files predate it), the power's the band's own."""
     if not bands:
         return []
-    out = ["", "| 1 L/min, 24 000 r/min | " + " | ".join(f"{w} N: nominal | {w} N: p05 – p50 – p95"
-                                                    for w in bands) + " |",
-           "|---|" + "---|---|" * len(bands)]
-    study = {w: next(r for r in rows if float(r["load_N"]) == float(w) and float(r["oil_flow_l_min"]) == FIRST_FLOW)
-             for w in bands}
+    head = ("| load / N | oil / (L/min) | " + " | ".join(f"{n.replace('_', ' ')} / °C" for n in BAND_NODES)
+            + " | total dissipated / W | samples used (of run), seed |")
+    out = ["", head, "|" + "---|" * (head.count("|") - 1)]
 
-    def cell(b: dict[str, Any], key: str, fmt: str, se: float, se_fmt: str) -> str:
-        o = b["outputs"][key]
-        return f"{o['nominal']:{fmt}} ± {se:{se_fmt}} | {o['p05']:{fmt}} – {o['p50']:{fmt}} – {o['p95']:{fmt}}"
-    for node in BAND_NODES:
-        out.append(f"| {node.replace('_', ' ')} / °C | " + " | ".join(
-            cell(b, f"temperatures_C.{node}", ".1f", float(study[w][f"T_{node}_se_K"]), ".2f")
-            for w, b in bands.items()) + " |")
-    out.append("| total dissipated / W | " + " | ".join(
-        cell(b, "dissipated_power_W.total", ".0f", b["outputs"]["dissipated_power_W.total"]["se"], ".0f")
-        for b in bands.values()) + " |")
-    out.append("| samples used (of run), seed | " + " | ".join(
-        f"| {b['cases']['used']} of {b['cases']['samples']}, seed {b['design']['seed']}" for b in bands.values())
-        + " |")
+    def cell(o: dict[str, Any], fmt: str, se: float, se_fmt: str) -> str:
+        return (f"{o['nominal']:{fmt}} ± {se:{se_fmt}} ({o['p05']:{fmt}} – {o['p50']:{fmt}} – "
+                f"{o['p95']:{fmt}})")
+    for r in sorted(rows, key=lambda r: (float(r["load_N"]), float(r["oil_flow_l_min"]))):
+        load, flow = float(r["load_N"]), float(r["oil_flow_l_min"])
+        lead = f"| {load:g} | {flow:g} | "
+        b = bands.get(band_name(load, flow))
+        if b is None:
+            out.append(lead + "not run |" + " |" * len(BAND_NODES) + " |")
+            continue
+        o = b["outputs"]
+        cells = [cell(o[f"temperatures_C.{n}"], ".1f", float(r[f"T_{n}_se_K"]), ".2f") for n in BAND_NODES]
+        cells.append(cell(o["dissipated_power_W.total"], ".0f", o["dissipated_power_W.total"]["se"], ".0f"))
+        cells.append(f"{b['cases']['used']} of {b['cases']['samples']}, seed {b['design']['seed']}")
+        out.append(lead + " | ".join(cells) + " |")
     return out
 
 
@@ -295,9 +302,11 @@ def update_page(csv_path: Path, json_path: Path, check: bool) -> int:
     if start not in text or end not in text:
         print(f"thermal_traction_study.py: error: {PAGE} has no {start.strip()} block", file=sys.stderr)
         return 2
-    bands = {w: json.loads((json_path.parent / name).read_text(encoding="utf-8")) for w, name in BANDS.items()
-             if (json_path.parent / name).is_file()}
-    block = page_block(read_rows(csv_path), json.loads(json_path.read_text(encoding="utf-8")), bands)
+    rows = read_rows(csv_path)
+    names = [band_name(float(r["load_N"]), float(r["oil_flow_l_min"])) for r in rows]
+    bands = {n: json.loads((json_path.parent / n).read_text(encoding="utf-8")) for n in names
+             if (json_path.parent / n).is_file()}
+    block = page_block(rows, json.loads(json_path.read_text(encoding="utf-8")), bands)
     i, j = text.index(start) + len(start), text.index(end)
     return update_generated_pages({PAGE: text[:i] + block + text[j:]}, check, "scripts/thermal_traction_study.py")
 

@@ -442,3 +442,106 @@ def test_the_default_case_prose_is_its_record_and_its_band():
     assert out["cage_slip"]["nominal"] > out["cage_slip"]["p50"]  # most plausible bearings skid less
     for part in ("churning", "cage_guide"):  # and churn more
         assert out[f"dissipated_power_W.{part}"]["nominal"] < out[f"dissipated_power_W.{part}"]["p50"]
+
+
+def test_band_stems_by_hand():
+    """The band files of the thermal study's rows are named by pocket, speed, load and a flow other than
+    1 L/min; the V pocket's at 1 L/min keep the default case's name."""
+    from vpocket_crb.models.thermal.study import band_stem
+
+    row = {"pocket": "v", "speed_rpm": "24000", "load_N": "100", "oil_flow_l_min": "1"}
+    assert band_stem(row) == "band_thermal_24000rpm_100N"
+    assert band_stem({**row, "pocket": "arc", "speed_rpm": "12000"}) == "band_thermal_arc_12000rpm_100N"
+    assert band_stem({**row, "oil_flow_l_min": "0.5"}) == "band_thermal_24000rpm_100N_0.5Lmin"
+    assert band_stem({**row, "load_N": "900", "oil_flow_l_min": "4"}) == "band_thermal_24000rpm_900N_4Lmin"
+
+
+def test_the_thermal_study_bands_belong_to_its_rows_and_are_the_page():
+    """docs/thermal.md §7.2's band table is the rendering of the committed bands (``vpocket-crb band --thermal
+    --samples 16 --seed 1``), each band's nominal case is its study row run again (the same temperatures and
+    power to the CSV's rounding), its percentiles are ordered, and a row without a band says so."""
+    from pathlib import Path
+
+    from vpocket_crb.models.thermal.study import BAND_NODES, band_stem, band_table, read_bands, read_rows
+
+    root = Path(__file__).resolve().parents[1]
+    data = root / "docs" / "data"
+    rows = read_rows(data / "thermal_study.csv")
+    bands = read_bands(rows, data)
+    assert len(bands) >= 10  # every V row and the arc rows that were run
+    page = (root / "docs" / "thermal.md").read_text(encoding="utf-8")
+    block = page.split("<!-- table:thermal_study_bands -->\n", 1)[1].split("\n<!-- /table:thermal_study_bands -->")[0]
+    assert block == band_table(rows, bands)
+    for r in rows:
+        b = bands.get(band_stem(r))
+        if b is None:
+            lead = ["arc" if r["pocket"] == "arc" else "V 40/50", f"{float(r['speed_rpm']):.0f}",
+                    f"{float(r['load_N']):.0f}", f"{float(r['oil_flow_l_min']):g}", "not run"]
+            assert "| " + " | ".join(lead) in block
+            continue
+        op = b["operating_point"]
+        assert (op["pocket"], op["speed_rpm"], op["load_N"]) == (r["pocket"], float(r["speed_rpm"]), float(r["load_N"]))
+        i, w = b["outputs"]["temperatures_C.inner_ring"], b["outputs"]["dissipated_power_W.total"]
+        line = next(x for x in block.splitlines() if x.startswith("| " + " | ".join(
+            ["arc" if r["pocket"] == "arc" else "V 40/50", f"{float(r['speed_rpm']):.0f}", f"{float(r['load_N']):.0f}",
+             f"{float(r['oil_flow_l_min']):g}"]) + " |"))
+        assert line.split(" | ")[4] == f"{i['nominal']:.1f} ({i['p05']:.1f} – {i['p50']:.1f} – {i['p95']:.1f})"
+        assert line.split(" | ")[8] == f"{w['nominal']:.0f} ({w['p05']:.0f} – {w['p50']:.0f} – {w['p95']:.0f})"
+        assert line.endswith(f" | {b['cases']['used']} of 16 |")
+        assert b["design"]["seed"] == 1 and b["cases"]["samples"] == 16
+        out = b["outputs"]
+        for node in BAND_NODES + ("outer_ring", "housing"):
+            o = out[f"temperatures_C.{node}"]
+            assert o["nominal"] == pytest.approx(float(r[f"T_{node}_C"]), abs=6e-4), (band_stem(r), node)
+            assert o["se"] == pytest.approx(float(r[f"T_{node}_se_K"]), abs=6e-5), (band_stem(r), node)
+            assert o["p05"] <= o["p50"] <= o["p95"]
+        assert out["dissipated_power_W.total"]["nominal"] == pytest.approx(float(r["power_W"]), abs=6e-3)
+
+
+def test_the_prose_on_the_thermal_study_bands_is_the_bands():
+    """docs/thermal.md §7.2's statements on the bands: every nominal inner ring but one below its band's median;
+    from 0.5 to 4 L/min the nominal falls further than the median, and ends below the 5 % point; at 900 N with
+    1 L/min the inner ring's 5 % point above 120 degC for both pockets."""
+    from pathlib import Path
+
+    from vpocket_crb.models.thermal.study import read_bands, read_rows
+
+    data = Path(__file__).resolve().parents[1] / "docs" / "data"
+    rows = read_rows(data / "thermal_study.csv")
+    bands = read_bands(rows, data)
+    page = " ".join((data.parent / "thermal.md").read_text(encoding="utf-8").split())
+    assert ("In every row that has a band but one the nominal inner ring lies below the band's median") in page
+    inner = {stem: b["outputs"]["temperatures_C.inner_ring"] for stem, b in bands.items()}
+    above = [stem for stem, o in inner.items() if o["nominal"] >= o["p50"]]
+    assert above == ["band_thermal_arc_24000rpm_900N"]
+    assert "The exception is the arc pocket at 900 N, whose nominal power lies above the band's median too" in page
+    power = bands["band_thermal_arc_24000rpm_900N"]["outputs"]["dissipated_power_W.total"]
+    assert power["nominal"] > power["p50"]
+    assert ("At 900 N with 1 L/min even the band's 5 % point of the inner ring lies above 120 °C, for both "
+            "pockets") in page
+    for stem in ("band_thermal_24000rpm_900N", "band_thermal_arc_24000rpm_900N"):
+        assert bands[stem]["outputs"]["temperatures_C.inner_ring"]["p05"] > 120.0
+    lo, hi = (bands[f"band_thermal_24000rpm_100N_{q}Lmin"]["outputs"]["temperatures_C.inner_ring"]
+              for q in ("0.5", "4"))
+    assert (f"the nominal inner ring falls by {lo['nominal'] - hi['nominal']:.1f} K and the band's median by "
+            f"{lo['p50'] - hi['p50']:.1f} K") in page
+    assert lo["nominal"] - hi["nominal"] > lo["p50"] - hi["p50"] and hi["nominal"] < hi["p05"]
+    # "the arc pocket at 24 000 r/min, 100 N is the slowest coupled run of the table", the one left without a band
+    slowest = max(rows, key=lambda r: float(r["wall_s"]))
+    assert (slowest["pocket"], float(slowest["speed_rpm"]), float(slowest["load_N"])) == ("arc", 24000.0, 100.0)
+    assert "the arc pocket at 24 000 r/min, 100 N is the slowest coupled run of the table" in page
+
+
+def test_the_thermal_study_page_command():
+    """``scripts/run_thermal_study.py --page --check`` finds §7.2's two tables current (exit 0); ``--check``
+    alone is refused (exit 2) before anything is read or written."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    script = str(root / "scripts" / "run_thermal_study.py")
+    r = subprocess.run([sys.executable, script, "--page", "--check"], capture_output=True, text=True, cwd=root)
+    assert r.returncode == 0, r.stderr + r.stdout
+    r = subprocess.run([sys.executable, script, "--check"], capture_output=True, text=True, cwd=root)
+    assert r.returncode == 2 and "--check goes with --page" in r.stderr

@@ -5,6 +5,7 @@ here from the CSV rows (by hand, not by the script's functions); the flows run f
 from __future__ import annotations
 
 import csv
+import importlib.util
 import json
 import subprocess
 import sys
@@ -16,6 +17,9 @@ ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "docs" / "data" / "thermal_traction_study.csv"
 JSON = ROOT / "docs" / "data" / "thermal_traction_study.json"
 LIMIT = 120.0
+_SPEC = importlib.util.spec_from_file_location("thermal_traction_study", ROOT / "scripts" / "thermal_traction_study.py")
+tts = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(tts)
 
 
 def rows():
@@ -80,33 +84,43 @@ def test_flows_follow_the_rule_and_the_interpolation():
             assert q1 < e["flow_l_min"] <= q2
 
 
-@pytest.mark.parametrize("load", [100, 900])
-def test_the_coupled_cases_bands_belong_to_the_study(load):
-    """The bands of the coupled cases (docs/data/band_thermal_eyring_24000rpm_<load>N.json, `vpocket-crb band
-    --thermal` with the rheological law's specification): each nominal case is the study's 1 L/min row of its
-    load (two separate runs of the same inputs), its percentiles are ordered, and it sampled the law's
-    specification."""
-    band = json.loads((ROOT / "docs" / "data" / f"band_thermal_eyring_24000rpm_{load}N.json")
-                      .read_text(encoding="utf-8"))
-    row = next(r for r in rows() if float(r["load_N"]) == load and float(r["oil_flow_l_min"]) == 1.0)
-    out = band["outputs"]
-    for node in ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing"):
-        o = out[f"temperatures_C.{node}"]
-        assert o["nominal"] == pytest.approx(float(row[f"T_{node}_C"]), abs=6e-4)
-        assert o["p05"] <= o["p50"] <= o["p95"]
-    assert out["dissipated_power_W.total"]["nominal"] == pytest.approx(float(row["power_W"]), abs=6e-3)
-    names = {p["name"] for p in band["design"]["parameters"]}
-    assert {"eyring_stress", "limiting_shear_temperature_slope", "cavity_convection_constant"} <= names
-    assert "traction_scale" not in names
+def test_the_coupled_cases_bands_belong_to_the_study():
+    """The bands of the coupled cases (docs/data/band_thermal_eyring_24000rpm_<load>N[_<flow>Lmin].json,
+    `vpocket-crb band --thermal` with the rheological law's specification): each nominal case is its study row
+    (two separate runs of the same inputs), its percentiles are ordered, and it sampled the law's
+    specification; the 1 L/min rows at 100 and 900 N have one."""
+    found = 0
+    for row in rows():
+        path = ROOT / "docs" / "data" / tts.band_name(float(row["load_N"]), float(row["oil_flow_l_min"]))
+        if not path.is_file():
+            continue
+        found += 1
+        band = json.loads(path.read_text(encoding="utf-8"))
+        assert band["operating_point"]["load_N"] == float(row["load_N"]) and band["design"]["seed"] == 1
+        out = band["outputs"]
+        for node in ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing"):
+            o = out[f"temperatures_C.{node}"]
+            assert o["nominal"] == pytest.approx(float(row[f"T_{node}_C"]), abs=6e-4), (path.name, node)
+            assert o["p05"] <= o["p50"] <= o["p95"]
+        assert out["dissipated_power_W.total"]["nominal"] == pytest.approx(float(row["power_W"]), abs=6e-3)
+        names = {p["name"] for p in band["design"]["parameters"]}
+        assert {"eyring_stress", "limiting_shear_temperature_slope", "cavity_convection_constant"} <= names
+        assert "traction_scale" not in names
+    assert found >= 2 and (ROOT / "docs" / "data" / tts.band_name(900.0, 1.0)).is_file()
+
+
+def test_band_names_by_hand():
+    assert tts.band_name(100.0, 1.0) == "band_thermal_eyring_24000rpm_100N.json"
+    assert tts.band_name(700.0, 0.5) == "band_thermal_eyring_24000rpm_700N_0.5Lmin.json"
 
 
 def test_the_prose_on_the_900N_band_is_the_bands():
     """thermal.md: at 900 N, 1 L/min, the inner ring's 5 % point lies above the 120 degC limit and its median
-    above the nominal; four samples left out."""
+    above the nominal; four samples left out (the table's last column)."""
     band = json.loads((ROOT / "docs" / "data" / "band_thermal_eyring_24000rpm_900N.json").read_text(encoding="utf-8"))
     inner = band["outputs"]["temperatures_C.inner_ring"]
     assert inner["p05"] > 120.0 and inner["p50"] > inner["nominal"]
     assert band["cases"]["samples"] - band["cases"]["used"] == 4
     page = " ".join((ROOT / "docs" / "thermal.md").read_text(encoding="utf-8").split())
     assert "At 900 N the inner ring's 5 % point lies above the 120 °C limit" in page
-    assert "at 900 N four samples did not reach their stable stage" in page
+    assert "| 900 | 1 | " in page and "| 12 of 16, seed 1 |" in page

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import sys
 import time
 from collections.abc import Iterable
@@ -272,6 +273,81 @@ def markdown_table(rows: list[dict[str, str]]) -> str:
                f"{float(r['power_W']):.0f}", f"{float(r['power_at_inlet_viscosity_W']):.0f}",
                f"{r['iterations']}{'' if r['converged'] == 'True' else ' (not converged)'}"]) + " |")
     return "\n".join(lines)
+
+
+#: The nodes shown in the band table of docs/thermal.md §7.2 (with the dissipated power).
+BAND_NODES = ("inner_ring", "rollers", "cage", "oil")
+
+
+def band_stem(row: dict[str, str]) -> str:
+    """The file stem under docs/data of the band of a study row (``vpocket-crb band --thermal``).
+
+    ``band_thermal_<speed>rpm_<load>N`` for the V 40/50 pocket at 1 L/min (the name of the default case's
+    band, docs/thermal.md §7.1), with ``_arc`` after ``band_thermal`` for the arc pocket and
+    ``_<flow>Lmin`` appended for another oil flow.
+
+    Parameters
+    ----------
+    row : dict of str to str
+        A row of the study CSV (pocket, speed / (r/min), load / N, oil flow / (L/min)).
+
+    Returns
+    -------
+    str
+        The stem, without ``.json`` or ``.csv``.
+    """
+    pocket = "" if row["pocket"] == "v" else f"_{row['pocket']}"
+    flow = float(row["oil_flow_l_min"])
+    tail = "" if flow == DEFAULT_FLOW else f"_{flow:g}Lmin"
+    return f"band_thermal{pocket}_{float(row['speed_rpm']):.0f}rpm_{float(row['load_N']):.0f}N{tail}"
+
+
+def band_table(rows: list[dict[str, str]], bands: dict[str, dict[str, Any]]) -> str:
+    """The band of every study row that has one: nominal (p05 - p50 - p95) of the temperatures / degC and of
+    the dissipated power / W, and the samples used.
+
+    Parameters
+    ----------
+    rows : list of dict of str to str
+        Rows of the study CSV.
+    bands : dict of str to dict
+        ``band.json`` contents by :func:`band_stem` of their row; rows without one are listed as not run.
+
+    Returns
+    -------
+    str
+        The Markdown table, in the order of :func:`markdown_table`.
+    """
+    def cell(o: dict[str, Any], fmt: str) -> str:
+        return f"{o['nominal']:{fmt}} ({o['p05']:{fmt}} – {o['p50']:{fmt}} – {o['p95']:{fmt}})"
+
+    head = ("| pocket | r/min | N | L/min | " + " | ".join(f"{n.replace('_', ' ')} / °C" for n in BAND_NODES)
+            + " | power / W | samples used |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in sorted(rows, key=lambda r: (r["pocket"], float(r["oil_flow_l_min"]), float(r["load_N"]),
+                                         float(r["speed_rpm"]))):
+        lead = ["V 40/50" if r["pocket"] == "v" else "arc", f"{float(r['speed_rpm']):.0f}",
+                f"{float(r['load_N']):.0f}", f"{float(r['oil_flow_l_min']):g}"]
+        b = bands.get(band_stem(r))
+        if b is None:
+            lines.append("| " + " | ".join(lead + ["not run"] + [""] * (len(BAND_NODES) + 1)) + " |")
+            continue
+        out = b["outputs"]
+        cells = [cell(out[f"temperatures_C.{n}"], ".1f") for n in BAND_NODES]
+        cells.append(cell(out["dissipated_power_W.total"], ".0f"))
+        cells.append(f"{b['cases']['used']} of {b['cases']['samples']}")
+        lines.append("| " + " | ".join(lead + cells) + " |")
+    return "\n".join(lines)
+
+
+def read_bands(rows: list[dict[str, str]], data: Path) -> dict[str, dict[str, Any]]:
+    """The committed bands (``<data>/<stem>.json``) of the study rows that have one, by :func:`band_stem`."""
+    found = {}
+    for r in rows:
+        path = data / f"{band_stem(r)}.json"
+        if path.is_file():
+            found[band_stem(r)] = json.loads(path.read_text(encoding="utf-8"))
+    return found
 
 
 def study_figures(rows: list[dict[str, str]], folder: Path) -> list[Path]:
