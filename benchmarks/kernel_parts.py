@@ -23,18 +23,7 @@ from typing import Any
 
 import numba
 import numpy as np
-from vpocket_crb.contact_callbacks.kernel_layout import (
-    Q_CR,
-    Q_KR,
-    Q_TA,
-    Q_TB,
-    Q_TC,
-    Q_TD,
-    Q_TLAW,
-    Q_TSCALE,
-    Q_VREG,
-    Q_Z,
-)
+from vpocket_crb.contact_callbacks import kernel_layout as kl
 from vpocket_crb.models.engines import ode_contacts as oc
 from vpocket_crb.models.engines import ode_model as om
 from vpocket_crb.models.output.safe_io import atomic_write_text
@@ -81,8 +70,8 @@ def _laws_loop(law: Callable) -> Callable:
     """Loop A2 of ``ode_contacts._raceways`` with the raceway law ``law``, compiled on its own."""
     @numba.njit
     def loop(n, par, W, Z):
-        race = (par[Q_KR], par[Q_CR], par[Q_TA], par[Q_TB], par[Q_TC], par[Q_TD], par[Q_VREG], par[Q_TSCALE],
-                par[Q_TLAW])
+        race = (par[kl.Q_KR], par[kl.Q_CR], par[kl.Q_TA], par[kl.Q_TB], par[kl.Q_TC], par[kl.Q_TD], par[kl.Q_VREG],
+                par[kl.Q_TSCALE], par[kl.Q_TLAW])
         for _ in range(n):
             for j in range(Z):
                 oc._store_law(W, oc._I, j, law(W[oc._K_D_IN + j], W[oc._I + oc._C_DDOT + j],
@@ -153,7 +142,7 @@ def kernel_parts(pocket: str = "v", evaluations: int = EVALUATIONS, rounds: int 
     m = om.OdeBearing(p)
     om._rk4_steps(0.0, m.y, m.step, SETTLE_STEPS, m.par, m.flag)
     y, par = m.y.copy(), m.par
-    z = int(par[Q_Z])
+    z = int(par[kl.Q_Z])
     G = np.zeros((z + 2, 3))
     rec = np.zeros((z, om.N_REC))
     grec = np.zeros(om.N_GREC)
