@@ -124,3 +124,17 @@ def test_the_prose_on_the_900N_band_is_the_bands():
     page = " ".join((ROOT / "docs" / "thermal.md").read_text(encoding="utf-8").split())
     assert "At 900 N the inner ring's 5 % point lies above the 120 °C limit" in page
     assert "| 900 | 1 | " in page and "| 12 of 16, seed 1 |" in page
+
+
+def test_the_prose_on_the_1_l_min_bands_is_the_bands():
+    """thermal.md §7.3: at 1 L/min the inner ring's 95 % point lies below 120 degC at 300 N and above it from
+    500 N; its median below the limit at 500 N and above it at 700 N, where the chosen bearing stays below."""
+    def inner(load):
+        band = json.loads((ROOT / "docs" / "data" / tts.band_name(load, 1.0)).read_text(encoding="utf-8"))
+        return band["outputs"]["temperatures_C.inner_ring"]
+    assert inner(300.0)["p95"] < LIMIT < inner(500.0)["p95"] < inner(700.0)["p95"] < inner(900.0)["p95"]
+    assert inner(500.0)["p50"] < LIMIT < inner(700.0)["p50"]
+    assert inner(700.0)["nominal"] < LIMIT
+    page = " ".join((ROOT / "docs" / "thermal.md").read_text(encoding="utf-8").split())
+    assert ("the inner ring's 95 % point lies below the limit at 300 N and above it from 500 N, and its median "
+            "passes the limit between 500 and 700 N") in page
