@@ -211,8 +211,9 @@ BAND_NODES = ("inner_ring", "rollers", "cage", "outer_ring", "oil", "housing")
 def band_name(load: float, flow: float) -> str:
     """The file under docs/data of the band of the study's row at ``load`` / N and ``flow`` / (L/min):
     ``band_thermal_eyring_24000rpm_<load>N[_<flow>Lmin].json`` (1 L/min without the flow)."""
-    tail = "" if flow == FIRST_FLOW else f"_{flow:g}Lmin"
-    return f"band_thermal_eyring_{SPEED_RPM:.0f}rpm_{load:.0f}N{tail}.json"
+    from vpocket_crb.models.thermal.band_files import band_file_stem
+
+    return band_file_stem("eyring", SPEED_RPM, load, flow) + ".json"
 
 
 def band_block(bands: dict[str, dict[str, Any]], rows: list[dict[str, str]]) -> list[str]:
@@ -221,15 +222,14 @@ def band_block(bands: dict[str, dict[str, Any]], rows: list[dict[str, str]]) -> 
     statistical error and, in brackets, p05 - p50 - p95; a row without a band is listed as not run.  The
     nominal case is the row itself run again (a test checks it); a temperature's error is the row's (the
     earliest band files predate it), the power's the band's own."""
+    from vpocket_crb.models.thermal.band_files import band_cell
+
     if not bands:
         return []
     head = ("| load / N | oil / (L/min) | " + " | ".join(f"{n.replace('_', ' ')} / °C" for n in BAND_NODES)
             + " | total dissipated / W | samples used (of run), seed |")
     out = ["", head, "|" + "---|" * (head.count("|") - 1)]
 
-    def cell(o: dict[str, Any], fmt: str, se: float, se_fmt: str) -> str:
-        return (f"{o['nominal']:{fmt}} ± {se:{se_fmt}} ({o['p05']:{fmt}} – {o['p50']:{fmt}} – "
-                f"{o['p95']:{fmt}})")
     for r in sorted(rows, key=lambda r: (float(r["load_N"]), float(r["oil_flow_l_min"]))):
         load, flow = float(r["load_N"]), float(r["oil_flow_l_min"])
         lead = f"| {load:g} | {flow:g} | "
@@ -238,8 +238,8 @@ def band_block(bands: dict[str, dict[str, Any]], rows: list[dict[str, str]]) -> 
             out.append(lead + "not run |" + " |" * len(BAND_NODES) + " |")
             continue
         o = b["outputs"]
-        cells = [cell(o[f"temperatures_C.{n}"], ".1f", float(r[f"T_{n}_se_K"]), ".2f") for n in BAND_NODES]
-        cells.append(cell(o["dissipated_power_W.total"], ".0f", o["dissipated_power_W.total"]["se"], ".0f"))
+        cells = [band_cell(o[f"temperatures_C.{n}"], ".1f", float(r[f"T_{n}_se_K"]), ".2f") for n in BAND_NODES]
+        cells.append(band_cell(o["dissipated_power_W.total"], ".0f", o["dissipated_power_W.total"]["se"], ".0f"))
         cells.append(f"{b['cases']['used']} of {b['cases']['samples']}, seed {b['design']['seed']}")
         out.append(lead + " | ".join(cells) + " |")
     return out

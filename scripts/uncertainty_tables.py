@@ -279,8 +279,10 @@ def regime_table(data: Path) -> str:
             for r in rows]
     below = [_f(r["slip_max_rolling"]) for r in rows if math.isfinite(_f(r["slip_max_rolling"]))]
     above = [_f(r["slip_min_skidding"]) for r in rows if math.isfinite(_f(r["slip_min_skidding"]))]
+    largest = f"{max(below):.3f}" if below else "none"  # a map whose samples all skid (or all roll) has none
+    smallest = f"{min(above):.3f}" if above else "none"
     out.append(f"\nA bearing skids when its cage slip exceeds {us.SKID_SLIP:g}: over the map's samples the largest "
-               f"slip at or below it is {max(below):.3f} and the smallest above it {min(above):.3f}. The verdict is "
+               f"slip at or below it is {largest} and the smallest above it {smallest}. The verdict is "
                "the conclusions' rule against one half.")
     return "\n".join(out)
 

@@ -545,3 +545,15 @@ def test_the_thermal_study_page_command():
     assert r.returncode == 0, r.stderr + r.stdout
     r = subprocess.run([sys.executable, script, "--check"], capture_output=True, text=True, cwd=root)
     assert r.returncode == 2 and "--check goes with --page" in r.stderr
+
+
+def test_band_files_by_hand():
+    """The band file stems of both thermal studies and the pages' band cell, written out by hand."""
+    from vpocket_crb.models.thermal.band_files import band_cell, band_file_stem
+
+    assert band_file_stem("", 24000.0, 100.0, 1.0) == "band_thermal_24000rpm_100N"
+    assert band_file_stem("eyring", 24000.0, 700.0, 0.5) == "band_thermal_eyring_24000rpm_700N_0.5Lmin"
+    o = {"nominal": 51.3348, "p05": 52.152, "p50": 59.706, "p95": 70.349}
+    assert band_cell(o, ".1f") == "51.3 (52.2 – 59.7 – 70.3)"
+    assert band_cell(o, ".1f", 0.0912) == "51.3 ± 0.09 (52.2 – 59.7 – 70.3)"
+    assert band_cell(o, ".0f", 9.51, ".0f") == "51 ± 10 (52 – 60 – 70)"

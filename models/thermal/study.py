@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from vpocket_crb.models.params.parameters import BearingParams
+from vpocket_crb.models.thermal.band_files import band_cell, band_file_stem
 from vpocket_crb.models.thermal.coupling import run_thermal_case
 from vpocket_crb.models.thermal.network import NODES, OilSupply
 
@@ -280,11 +281,10 @@ BAND_NODES = ("inner_ring", "rollers", "cage", "oil")
 
 
 def band_stem(row: dict[str, str]) -> str:
-    """The file stem under docs/data of the band of a study row (``vpocket-crb band --thermal``).
-
-    ``band_thermal_<speed>rpm_<load>N`` for the V 40/50 pocket at 1 L/min (the name of the default case's
-    band, docs/thermal.md §7.1), with ``_arc`` after ``band_thermal`` for the arc pocket and
-    ``_<flow>Lmin`` appended for another oil flow.
+    """The file stem under docs/data of the band of a study row (``vpocket-crb band --thermal``):
+    :func:`models.thermal.band_files.band_file_stem`, ``band_thermal_<speed>rpm_<load>N`` for the V 40/50
+    pocket at 1 L/min (the name of the default case's band, docs/thermal.md §7.1), with ``_arc`` after
+    ``band_thermal`` for the arc pocket and ``_<flow>Lmin`` appended for another oil flow.
 
     Parameters
     ----------
@@ -296,10 +296,8 @@ def band_stem(row: dict[str, str]) -> str:
     str
         The stem, without ``.json`` or ``.csv``.
     """
-    pocket = "" if row["pocket"] == "v" else f"_{row['pocket']}"
-    flow = float(row["oil_flow_l_min"])
-    tail = "" if flow == DEFAULT_FLOW else f"_{flow:g}Lmin"
-    return f"band_thermal{pocket}_{float(row['speed_rpm']):.0f}rpm_{float(row['load_N']):.0f}N{tail}"
+    variant = "" if row["pocket"] == "v" else row["pocket"]
+    return band_file_stem(variant, float(row["speed_rpm"]), float(row["load_N"]), float(row["oil_flow_l_min"]))
 
 
 def band_table(rows: list[dict[str, str]], bands: dict[str, dict[str, Any]]) -> str:
@@ -318,9 +316,6 @@ def band_table(rows: list[dict[str, str]], bands: dict[str, dict[str, Any]]) -> 
     str
         The Markdown table, in the order of :func:`markdown_table`.
     """
-    def cell(o: dict[str, Any], fmt: str) -> str:
-        return f"{o['nominal']:{fmt}} ({o['p05']:{fmt}} – {o['p50']:{fmt}} – {o['p95']:{fmt}})"
-
     head = ("| pocket | r/min | N | L/min | " + " | ".join(f"{n.replace('_', ' ')} / °C" for n in BAND_NODES)
             + " | power / W | samples used |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
@@ -333,8 +328,8 @@ def band_table(rows: list[dict[str, str]], bands: dict[str, dict[str, Any]]) -> 
             lines.append("| " + " | ".join(lead + ["not run"] + [""] * (len(BAND_NODES) + 1)) + " |")
             continue
         out = b["outputs"]
-        cells = [cell(out[f"temperatures_C.{n}"], ".1f") for n in BAND_NODES]
-        cells.append(cell(out["dissipated_power_W.total"], ".0f"))
+        cells = [band_cell(out[f"temperatures_C.{n}"], ".1f") for n in BAND_NODES]
+        cells.append(band_cell(out["dissipated_power_W.total"], ".0f"))
         cells.append(f"{b['cases']['used']} of {b['cases']['samples']}")
         lines.append("| " + " | ".join(lead + cells) + " |")
     return "\n".join(lines)
